@@ -7,6 +7,7 @@ Data files are read with ``yaml.safe_load`` semantics only. Alongside the data, 
 
 from __future__ import annotations
 
+import re
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -131,6 +132,10 @@ def check_mapping(
     return value
 
 
+#: Exponent notation YAML 1.1 leaves as a string (``1e-3``, ``6.4e6``).
+_EXPONENT = re.compile(r"[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+")
+
+
 def expect_number(
     doc: YamlDoc,
     value: Any,
@@ -141,7 +146,13 @@ def expect_number(
     maximum: float | None = None,
     strict_min: bool = False,
 ) -> float:
-    """Check that ``value`` is a real number within bounds and return it as float."""
+    """Check that ``value`` is a real number within bounds and return it as float.
+
+    Exponent notation without a dot or sign (``6.4e6``, ``1e-3``), which YAML 1.1 reads as a
+    string, is accepted as the number it spells.
+    """
+    if isinstance(value, str) and _EXPONENT.fullmatch(value.strip()):
+        value = float(value)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise doc.fail(error, path, f"expected a number, got {value!r}")
     x = float(value)

@@ -3,7 +3,12 @@
 A bank file is JSON::
 
     {"model": "fixed_wing_uav", "model_hash": "...", "selection": {...stats...},
+     "var_s": "well-conditioned", "excluded_edges": [{"equation": "c104", "variable": "z"}, ...],
      "generators": [{"name": "r_s22_19", "mso": ["c91", ...], "residual": "s22"}, ...]}
+
+``var_s`` says on which var_s the matchings were searched: ``"declared"`` (the model file's) or
+``"well-conditioned"`` (:func:`fdi.model.conditioning.well_conditioned`: the singular edges
+listed in ``excluded_edges`` removed). Loading searches the matchings on the same var_s.
 
 Loading rebuilds and re-classifies every generator against the current model, so a stale
 file (an equation renamed, a var_s changed) is an error naming the generator, never a silent
@@ -19,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ModelError
+from ..model.conditioning import SingularEdge, singular_edges, well_conditioned
 from ..model.structural import StructuralModel
 from .generator import ResidualGenerator, residual_generator
 
@@ -50,13 +56,21 @@ def write_bank_spec(
     path: str | Path,
     *,
     selection: dict[str, Any] | None = None,
+    excluded_edges: Iterable[SingularEdge] | None = None,
 ) -> None:
-    """Write a bank file for ``generators``."""
+    """Write a bank file for ``generators``.
+
+    ``excluded_edges``: the singular var_s edges the matchings were searched without (None:
+    the declared var_s).
+    """
     gens = list(generators)
+    excluded = None if excluded_edges is None else list(excluded_edges)
     data = {
         "model": model.name,
         "model_hash": structure_hash(model),
         "selection": selection or {},
+        "var_s": "declared" if excluded is None else "well-conditioned",
+        "excluded_edges": [{"equation": e.equation, "variable": e.variable} for e in excluded or ()],
         "generators": [
             {
                 "name": n,
@@ -77,6 +91,8 @@ def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str],
     Returns
     -------
     (names, generators)
+        Generators are searched on the var_s the file names (``var_s``), so a well-conditioned
+        bank never picks up a singular matching.
 
     Raises
     ------
@@ -92,6 +108,11 @@ def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str],
         raise ModelError(f"{p}:{exc.lineno}:{exc.colno}: malformed JSON: {exc.msg}") from None
     if not isinstance(data, dict) or not isinstance(data.get("generators"), list):
         raise ModelError(f"{p}: expected an object with a 'generators' list")
+    var_s = data.get("var_s", "declared")
+    if var_s not in ("declared", "well-conditioned"):
+        raise ModelError(f"{p}: var_s must be 'declared' or 'well-conditioned', not {var_s!r}")
+    if var_s == "well-conditioned":
+        model = well_conditioned(model, singular_edges(model))
     names, gens = [], []
     for k, entry in enumerate(data["generators"]):
         where = f"{p}: generators[{k}]"

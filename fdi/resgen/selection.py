@@ -23,6 +23,7 @@ from scipy.optimize import Bounds, LinearConstraint, milp
 from tqdm import tqdm
 
 from ..diagnosability import Causality, Isolability, detectability, fault_signature_matrix, isolability
+from ..errors import AnalysisError
 from ..model.structural import StructuralModel
 from ..mso.smallest import SmallestMSOSearch
 from .generator import ResidualGenerator, residual_generators
@@ -120,26 +121,39 @@ def _requirements(fsm: np.ndarray, target: np.ndarray) -> list[np.ndarray]:
 
 
 def set_cover(
-    fsm: np.ndarray, target: np.ndarray, *, exact_limit: int = 4000, time_limit: float = 30.0
+    fsm: np.ndarray,
+    target: np.ndarray,
+    *,
+    exact_limit: int = 4000,
+    time_limit: float = 30.0,
+    forced: Iterable[int] = (),
 ) -> list[int]:
-    """Smallest set of rows of ``fsm`` keeping every detection and separation the rows allow."""
+    """Smallest set of rows of ``fsm`` keeping every detection and separation the rows allow.
+
+    ``forced`` rows are always chosen; the others are added to them.
+    """
+    n = fsm.shape[0]
+    forced = sorted(set(forced))
     reqs = _requirements(fsm, target)
     if not reqs:
-        return []
+        return forced
     a = np.array(reqs, dtype=float)
-    n = fsm.shape[0]
     if n <= exact_limit:
+        lb = np.zeros(n)
+        lb[forced] = 1.0
         res = milp(
             np.ones(n),
             constraints=LinearConstraint(a, lb=np.ones(len(reqs)), ub=np.inf),
             integrality=np.ones(n),
-            bounds=Bounds(0, 1),
+            bounds=Bounds(lb, 1),
             options={"time_limit": time_limit, "disp": False},
         )
         if res.x is not None:
             return sorted(int(k) for k in np.nonzero(np.round(res.x))[0])
-    chosen: list[int] = []
+    chosen: list[int] = list(forced)
     uncovered = np.ones(len(reqs), dtype=bool)
+    for k in forced:
+        uncovered &= a[:, k] == 0
     while uncovered.any():
         gain = a[uncovered].sum(axis=0)
         best = int(np.argmax(gain))
@@ -159,6 +173,7 @@ def select_residual_generators(
     exclude_equations: Iterable[str] = (),
     screen: Callable[[list[ResidualGenerator]], list[bool]] | None = None,
     max_rounds: int = 12,
+    keep: Iterable[ResidualGenerator] = (),
 ) -> Selection:
     """Choose a small bank of valid residual generators (see the module docstring).
 
@@ -183,6 +198,10 @@ def select_residual_generators(
         residual choice of each found MSO is screened; an MSO with no survivor is cut and the
         search is repeated (up to ``max_rounds`` rounds) for the requirements it covered.
     max_rounds : int
+    keep : iterable of ResidualGenerator
+        Generators that stay in the bank (an existing bank being extended): they are
+        candidates from the start, so the search only looks for what they do not cover, and
+        the set cover keeps them all. Invalid ones are an error.
     """
     t0 = time.perf_counter()
     target = isolability(model, causality=causality)
@@ -206,6 +225,14 @@ def select_residual_generators(
         candidates.append(g)
         return True
 
+    kept = list(keep)
+    for g in kept:
+        if not g.valid:
+            raise AnalysisError(f"cannot keep generator {g.name} ({g.residual}): {g.reason}")
+        if g.mso not in seen:
+            seen.add(g.mso)
+            candidates.append(g)
+    n_kept = len(candidates)
     if msos is not None:
         for s in msos:
             s = list(s)
@@ -292,13 +319,14 @@ def select_residual_generators(
             (faults[i], faults[j] if j >= 0 else "") for (i, j), why in failed.items() if why == "screened"
         ]
     fsm = fault_signature_matrix_of(faults, candidates)
-    chosen = set_cover(fsm, target.isolable) if candidates else []
+    chosen = set_cover(fsm, target.isolable, forced=range(n_kept)) if candidates else []
     selected = [candidates[k] for k in chosen]
     achieved = fault_signature_matrix(model, [g.mso for g in selected]).isolability()
     stats = {
         "method": method,
         "ilp_solves": solves,
         "seconds": round(time.perf_counter() - t0, 3),
+        "kept": n_kept,
         "msos_rejected_by_screening": len(rejected),
         "requirements_lost_to_screening": [list(p) for p in screened_out],
         "classes": {

@@ -1,7 +1,8 @@
 """``testbed bank MODEL --out FILE``: select and screen the residual bank, write a bank file.
 
 Selection is structural (fault-driven ILP search for small MSOs with valid generators, then an
-exact set cover); screening flies a fault-free truth flight and rejects generators whose
+exact set cover) on the well-conditioned var_s (singular edges removed, see
+fdi.model.conditioning; ``--declared-var-s`` keeps the model file's); screening flies a fault-free truth flight and rejects generators whose
 residual drifts, is not finite, or whose loops keep failing (see fdi.numeric.screen).
 """
 
@@ -24,6 +25,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=11, help="seed of the screening flight")
     p.add_argument("--no-screen", action="store_true", help="structural selection only")
     p.add_argument("--budget", type=float, default=600.0, help="time budget of the search in seconds")
+    p.add_argument(
+        "--keep",
+        type=Path,
+        metavar="BANK",
+        help="extend an existing bank file: its generators that are still valid (and pass screening) "
+        "stay, the search only adds what they do not cover",
+    )
+    p.add_argument(
+        "--declared-var-s",
+        action="store_true",
+        help="search matchings on the model file's var_s, singular edges included",
+    )
     p.set_defaults(func=run)
 
 
@@ -44,29 +57,75 @@ def _screening_flight(path: Path, seed: int, duration: float):
     return np.asarray(log.time), {k: np.asarray(log[k]) for k in log.names()}
 
 
+def _kept(path: Path, model, screen) -> list:
+    """The generators of an existing bank that are still valid on ``model`` and pass screening."""
+    import json
+
+    from fdi.errors import ModelError
+    from fdi.resgen import residual_generator
+
+    try:
+        entries = json.loads(path.read_text(encoding="utf-8"))["generators"]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ModelError(f"{path}: not a bank file ({exc})") from None
+    kept, dropped = [], []
+    for k, e in enumerate(entries):
+        if not isinstance(e, dict) or "mso" not in e or "residual" not in e:
+            raise ModelError(f"{path}: generators[{k}]: needs 'mso' and 'residual'")
+        missing = [q for q in e["mso"] if q not in model.eq_index]
+        g = None if missing else residual_generator(model, e["mso"], e["residual"])
+        if g is None or not g.valid:
+            why = f"equations {missing} are not in the model" if g is None else g.reason
+            dropped.append((e.get("name", e["residual"]), why))
+            continue
+        kept.append(g)
+    if screen is not None and kept:
+        verdicts = screen(kept)
+        for g, ok in zip(list(kept), verdicts, strict=True):
+            if not ok:
+                dropped.append((g.name, "rejected by numerical screening"))
+        kept = [g for g, ok in zip(kept, verdicts, strict=True) if ok]
+    print(f"keep: {len(kept)} generator(s) of {path} stay; {len(dropped)} dropped")
+    for name, why in dropped:
+        print(f"  dropped {name}: {why}")
+    return kept
+
+
 def run(args: argparse.Namespace) -> int:
     from fdi.model import load_model
+    from fdi.model.conditioning import singular_edges, well_conditioned
     from fdi.numeric.screen import screen_generators
     from fdi.resgen.bankspec import write_bank_spec
     from fdi.resgen.selection import select_residual_generators
 
     model = load_model(args.model)
+    edges = None if args.declared_var_s else singular_edges(model)
+    if edges:
+        print(f"var_s: {len(edges)} singular edge(s) left out of the search:")
+        for e in edges:
+            print(f"  {e.reason}")
+    search_model = model if edges is None else well_conditioned(model, edges)
     screen = None
     if not args.no_screen:
         t, sig = _screening_flight(args.flight, args.seed, args.duration)
 
         def screen(gens):
-            return [r.ok for r in screen_generators(model, gens, t, sig)]
+            return [r.ok for r in screen_generators(search_model, gens, t, sig)]
 
+    keep = []
+    if args.keep is not None:
+        keep = _kept(args.keep, search_model, screen)
     t0 = time.perf_counter()
-    sel = select_residual_generators(model, budget_s=args.budget, screen=screen, progress=True)
+    sel = select_residual_generators(
+        search_model, budget_s=args.budget, screen=screen, progress=True, keep=keep
+    )
     info = sel.to_dict()
     info["screening_flight"] = (
         None
         if args.no_screen
         else {"scenario": str(args.flight), "seed": args.seed, "duration_s": args.duration}
     )
-    write_bank_spec(model, sel.selected, args.out, selection=info)
+    write_bank_spec(model, sel.selected, args.out, selection=info, excluded_edges=edges)
     print(
         f"selected {len(sel.selected)} generators of {len(sel.candidates)} candidates in {time.perf_counter() - t0:.1f} s; "
         f"isolable pairs {sel.achieved.n_isolable_pairs} of {sel.target.n_isolable_pairs} (integral causality); "

@@ -1,7 +1,8 @@
 """``testbed lint MODEL``: Propositions 1 and 2, with optional repair (``--fix OUT``).
 
 Exit codes: 0 compliant (or repaired into a compliant model), 1 a proposition is violated,
-2 bad input.
+2 bad input. Var_s edges that are singular inside the declared variable ranges
+(:mod:`fdi.model.conditioning`) are reported as notes; they do not change the exit code.
 """
 
 from __future__ import annotations
@@ -34,11 +35,14 @@ def run(args: argparse.Namespace) -> int:
     from fdi.errors import ModelError
     from fdi.lint import lint, repair
     from fdi.model import dump_neutral_model, load_model
+    from fdi.model.conditioning import singular_edges
     from fdi.model.native import write_native_model
 
     model = load_model(args.model)
     report = lint(model)
     data = report.to_dict()
+    singular = singular_edges(model)
+    data["singular_edges"] = [e.to_dict() for e in singular]
     code = 0 if report.compliant else 1
     if args.fix and not report.compliant:
         result = repair(model, method="remove" if args.remove else "substitute")
@@ -66,6 +70,13 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(data, indent=1))
         return code
     print(report.summary())
+    if singular:
+        print(
+            f"  note: {len(singular)} var_s edge(s) are singular inside the declared variable ranges "
+            "(bank selection leaves them out; fdi.model.conditioning):"
+        )
+        for e in singular:
+            print(f"    {e.equation} for {e.variable}: d/d{e.variable} = {e.derivative} can vanish")
     if "fix" in data:
         fix = data["fix"]
         for c in fix["changes"]:

@@ -76,16 +76,19 @@ def write_json_atomic(path: Path, data: Any) -> None:
 def all_generators(
     model: StructuralModel, shipped: Path, results: Path | None = None
 ) -> tuple[list[str], list[ResidualGenerator]]:
-    """Every valid generator the fault-driven search finds (``bank: all``), cached by model hash."""
+    """Every valid generator the fault-driven search finds on the well-conditioned var_s
+    (``bank: all``), cached by model hash."""
+    from fdi.model.conditioning import singular_edges, well_conditioned
     from fdi.resgen.selection import select_residual_generators
 
     folder = cache_dir(results if results is not None else Path("results"))
-    path = folder / f"bank-all-{model.name}-{structure_hash(model)}.json"
+    path = folder / f"bank-all-{model.name}-{structure_hash(model)}-wc.json"
     if path.is_file():
         return load_bank_spec(path, model)
-    sel = select_residual_generators(model)
+    edges = singular_edges(model)
+    sel = select_residual_generators(well_conditioned(model, edges))
     folder.mkdir(parents=True, exist_ok=True)
     tmp = path.with_suffix(".tmp")
-    write_bank_spec(model, sel.candidates, tmp, selection={"method": "all candidates"})
+    write_bank_spec(model, sel.candidates, tmp, selection={"method": "all candidates"}, excluded_edges=edges)
     os.replace(tmp, path)
     return load_bank_spec(path, model)

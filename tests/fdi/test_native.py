@@ -54,6 +54,16 @@ def test_parameter_file(tmp_path: Path) -> None:
     assert m.symbolic.parameters == {"k": 3.5}
 
 
+def test_exponent_notation_that_yaml_reads_as_a_string_is_a_number() -> None:
+    # YAML 1.1 (PyYAML) resolves 2e3 and 6.4e6 to strings; the loader reads the number they spell
+    m = native_model_from_text(GOOD.replace("values: {k: 2.0}", "values: {k: 6.4e6}"))
+    assert m.symbolic.parameters == {"k": 6.4e6}
+    assert native_model_from_text(
+        GOOD.replace("values: {k: 2.0}", "values: {k: -1E-3}")
+    ).symbolic.parameters == {"k": -1e-3}
+    assert "expected a number, got '6.4e6x'" in _err(GOOD.replace("values: {k: 2.0}", "values: {k: 6.4e6x}"))
+
+
 def _err(text: str) -> str:
     with pytest.raises(ModelError) as info:
         native_model_from_text(text, source="bad.yaml")

@@ -15,7 +15,9 @@ EX = ROOT / "fdi" / "models" / "examples"
 
 
 def cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "testbed.cli", *args], capture_output=True, text=True, cwd=ROOT)
+    return subprocess.run(
+        [sys.executable, "-m", "testbed.cli", *args], capture_output=True, text=True, cwd=ROOT
+    )
 
 
 def test_compliant_model_exits_0() -> None:
@@ -30,7 +32,11 @@ def test_violation_exits_1_with_reason_and_equations() -> None:
     data = json.loads(out.stdout)
     assert data["compliant"] is False and data["proposition1"] == []
     (p2,) = data["proposition2"]
-    assert p2["variable"] == "dv" and set(p2["equations"]) == {"e1", "e2", "d_v"} and "3 equations" in p2["reason"]
+    assert (
+        p2["variable"] == "dv"
+        and set(p2["equations"]) == {"e1", "e2", "d_v"}
+        and "3 equations" in p2["reason"]
+    )
 
 
 def test_proposition_1_violation(tmp_path: Path) -> None:
@@ -40,7 +46,9 @@ def test_proposition_1_violation(tmp_path: Path) -> None:
         "equations:\n  - {id: e1, eq: 'dx = dy + x'}\n  - {id: e2, eq: 'z = x + y'}\n"
     )
     data = json.loads(cli("lint", str(p), "--json").stdout)
-    assert data["proposition1"][0]["equation"] == "e1" and "2 derivatives" in data["proposition1"][0]["reason"]
+    assert (
+        data["proposition1"][0]["equation"] == "e1" and "2 derivatives" in data["proposition1"][0]["reason"]
+    )
 
 
 def test_fix_writes_a_compliant_model_and_reports_cost(tmp_path: Path) -> None:

@@ -17,7 +17,9 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "testbed.cli", *args], capture_output=True, text=True, cwd=ROOT)
+    return subprocess.run(
+        [sys.executable, "-m", "testbed.cli", *args], capture_output=True, text=True, cwd=ROOT
+    )
 
 
 def read(path: Path) -> list[frozenset[str]]:
@@ -29,7 +31,9 @@ def test_resume_after_sigkill_equals_uninterrupted(tmp_path: Path) -> None:
     src = tmp_path / "chain.json"
     dump_neutral_model(model, src)
     out = tmp_path / "msos.jsonl"
-    proc = subprocess.Popen([sys.executable, "-m", "testbed.cli", "mso", str(src), "--out", str(out)], cwd=ROOT)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "testbed.cli", "mso", str(src), "--out", str(out)], cwd=ROOT
+    )
     deadline = time.time() + 120
     while time.time() < deadline and (not out.exists() or len(out.read_text().splitlines()) < 5):
         time.sleep(0.05)

@@ -493,7 +493,17 @@ def test_detectability_and_isolability_equal_fdt(uav: StructuralModel, causality
     assert np.array_equal(isolability(m, causality=causality).isolable, im == 0)  # FDT: 1 = NOT isolable
 
 
-def test_lint_cli_reports_compliance() -> None:
+def test_lint_cli_reports_compliance(capsys) -> None:
+    import json
+
     from testbed.cli import main
 
-    assert main(["lint", str(Path(__file__).resolve().parents[3] / "fdi" / "models" / "fixed_wing_uav.yaml")]) == 0
+    path = str(Path(__file__).resolve().parents[3] / "fdi" / "models" / "fixed_wing_uav.yaml")
+    assert main(["lint", path]) == 0
+    assert "10 var_s edge(s) are singular" in capsys.readouterr().out
+    assert main(["lint", path, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["compliant"] and {(e["equation"], e["variable"]) for e in data["singular_edges"]} >= {
+        ("c104", "z"),
+        ("c105", "z"),
+    }

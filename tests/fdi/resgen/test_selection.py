@@ -53,6 +53,33 @@ def test_fault_driven_search_reaches_the_same_isolability(three_tank, dc_motor) 
         assert missing == unreachable and not driven.unresolved_pairs
 
 
+def test_kept_generators_stay_and_the_search_only_adds_what_they_miss(three_tank) -> None:
+    free = select_residual_generators(three_tank)
+    # keep one generator the free selection did not choose: it must stay, the result must keep
+    # the free selection's isolability, and nothing superfluous may be added
+    others = [
+        g
+        for s in valid_msos(three_tank)
+        for g in residual_generators(three_tank, s)
+        if g.valid and g.mso not in {x.mso for x in free.selected}
+    ]
+    assert others, "the three-tank model has valid generators outside the minimal bank"
+    kept = others[0]
+    sel = select_residual_generators(three_tank, keep=[kept])
+    assert sel.selected[0] is kept and sel.stats["kept"] == 1
+    assert np.array_equal(sel.achieved.isolable, free.achieved.isolable)
+    assert len(sel.selected) <= len(free.selected) + 1
+    # every added generator is needed: dropping any one of them loses a detection or separation
+    fsm = fault_signature_matrix(three_tank, [g.mso for g in sel.selected])
+    for k in range(1, len(sel.selected)):
+        rest = [g.mso for i, g in enumerate(sel.selected) if i != k]
+        sub = fault_signature_matrix(three_tank, rest)
+        assert not (
+            np.array_equal(sub.isolability().isolable, fsm.isolability().isolable)
+            and sub.detectable() == fsm.detectable()
+        )
+
+
 DEPENDENT = """
 name: dependent
 variables:
