@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .diagnosability import Causality, Detectability, Isolability, detectability, isolability
+from .model.conditioning import singular_edges
 from .model.structural import StructuralModel
 from .mso import MSOCount, count_msos, mso_sets, mtes_sets
 from .structure import DMDecomposition, dulmage_mendelsohn
@@ -75,6 +76,7 @@ class AnalysisReport:
             **self.mso.to_dict(),
             "timings_s": {k: round(v, 4) for k, v in self.timings.items()},
         }
+        out["singular_edges"] = [e.to_dict() for e in singular_edges(m)]
         out.update(self.mtes_count)
         if self.mtes is not None:
             out["mtes"] = [sorted(s) for s in self.mtes]
@@ -126,6 +128,12 @@ class AnalysisReport:
             f"isolability: {iso.n_isolable_pairs} of {n * (n - 1)} ordered fault pairs isolable; "
             f"{iso.n_fully_isolable_pairs} pairs isolable both ways"
         )
+        sing = singular_edges(m)
+        if sing:
+            lines.append(
+                f"var_s: {len(sing)} edge(s) singular inside the declared ranges (left out of bank selection): "
+                + ", ".join(f"{e.equation}->{e.variable}" for e in sing)
+            )
         groups = [g for g in iso.ambiguity_groups() if len(g) > 1]
         if groups:
             lines.append("  ambiguity groups: " + "; ".join("{" + ", ".join(g) + "}" for g in groups[:12]))

@@ -2,7 +2,8 @@
 
 Exit codes: 0 compliant (or repaired into a compliant model), 1 a proposition is violated,
 2 bad input. Var_s edges that are singular inside the declared variable ranges
-(:mod:`fdi.model.conditioning`) are reported as notes; they do not change the exit code.
+(:mod:`fdi.model.conditioning`) are reported as notes in the text output (and by
+``testbed analyze --json``); they do not change the exit code or the ``--json`` format.
 """
 
 from __future__ import annotations
@@ -42,7 +43,6 @@ def run(args: argparse.Namespace) -> int:
     report = lint(model)
     data = report.to_dict()
     singular = singular_edges(model)
-    data["singular_edges"] = [e.to_dict() for e in singular]
     code = 0 if report.compliant else 1
     if args.fix and not report.compliant:
         result = repair(model, method="remove" if args.remove else "substitute")

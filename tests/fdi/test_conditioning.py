@@ -148,3 +148,11 @@ def test_bank_file_records_and_honours_its_var_s(flat, tmp_path) -> None:
     bad.write_text(path.read_text().replace('"well-conditioned"', '"loose"'))
     with pytest.raises(Exception, match="var_s must be"):
         load_bank_spec(bad, flat)
+
+
+def test_analysis_report_lists_the_singular_edges(flat) -> None:
+    from fdi.analysis import analyze
+
+    report = analyze(flat)
+    assert [(e["equation"], e["variable"]) for e in report.to_dict()["singular_edges"]] == [("e1", "z")]
+    assert "e1->z" in report.summary()

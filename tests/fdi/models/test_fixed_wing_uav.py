@@ -502,8 +502,4 @@ def test_lint_cli_reports_compliance(capsys) -> None:
     assert main(["lint", path]) == 0
     assert "10 var_s edge(s) are singular" in capsys.readouterr().out
     assert main(["lint", path, "--json"]) == 0
-    data = json.loads(capsys.readouterr().out)
-    assert data["compliant"] and {(e["equation"], e["variable"]) for e in data["singular_edges"]} >= {
-        ("c104", "z"),
-        ("c105", "z"),
-    }
+    assert json.loads(capsys.readouterr().out) == {"compliant": True, "proposition1": [], "proposition2": []}
