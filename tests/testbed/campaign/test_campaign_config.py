@@ -16,6 +16,24 @@ ROOT = Path(__file__).resolve().parents[3]
 SHIPPED = ROOT / "scenarios" / "campaigns" / "prop_blade_mc.yaml"
 SCENARIOS = ROOT / "scenarios"
 
+
+def test_mixed_fault_campaign_parses_and_draws_every_family() -> None:
+    c = load_campaign(ROOT / "scenarios" / "campaigns" / "mixed_faults_mc.yaml")
+    labels = [f.label for f in c.faults]
+    assert labels == [
+        "propeller_damage:propeller",
+        "motor_resistance:motor",
+        "sensor_bias:I_mot_m",
+        "sensor_bias:Pt_m",
+    ]
+    drawn = [c.draw("faulty", i).family.label for i in range(60)]
+    assert set(drawn) == set(labels)  # equal weights: 60 draws meet all four
+    for i in range(8):
+        d = c.draw("faulty", i)
+        lo, hi = d.family.magnitude.low, d.family.magnitude.high
+        assert lo <= d.magnitude <= hi and c.base.fdi.thresholds.live_from <= d.onset <= 32.0
+
+
 MINIMAL = """\
 name: t
 base: prop_blade.yaml
