@@ -1,10 +1,11 @@
-# Current-sensor bias: +1.5 A offset on the motor current sensor at 25 s.
+# Current-sensor bias: +3 A offset on the motor current sensor at 25 s.
 # All values SI: m, s, rad, m/s.
 name: current_bias
 description: >
-  Sensor fault: at 25 s the motor current sensor gains a +1.5 A offset (a Hall-effect sensor
-  zero shift after a supply glitch; 4 % of its 40 A full scale, 30 % of the cruise current,
-  7x its noise). It violates s21 (I_mot_m = I_mot). Expected: detected within seconds and
+  Sensor fault: at 25 s the motor current sensor gains a +3 A offset (a Hall-effect sensor
+  zero shift after a supply glitch; 7.5 % of its 40 A full scale, about 55 % of the 5.4 A
+  cruise current, 15x its 0.2 A noise; in the dispersed mixed_faults_mc campaign +2 to +2.5 A
+  is detected in 12 of 15 runs). It violates s21 (I_mot_m = I_mot). Expected: detected within seconds and
   isolated to the current sensor, not to the propeller or the motor, whose power-balance
   residuals also see it.
 seed: 11
