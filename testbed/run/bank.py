@@ -20,6 +20,7 @@ import numpy as np
 
 from fdi.errors import ModelError, ScenarioError, did_you_mean
 from fdi.model import StructuralModel, load_model
+from fdi.model.conditioning import singular_edges, uses_singular_edge, well_conditioned
 from fdi.resgen import ResidualGenerator, residual_generator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash, unique_names
 from testbed.scenario import Binding, Scenario, ThresholdPolicy, bank_file, bind
@@ -66,6 +67,7 @@ def resolve_bank(
         return names, gens, f"all valid generators of the fault-driven search ({len(gens)})"
     names: list[str] = []
     gens: list[ResidualGenerator] = []
+    singular_used: list[str] = []
     if choice.names:
         shipped_names, shipped = load_bank_spec(path, model)
         by_name = dict(zip(shipped_names, shipped, strict=True))
@@ -74,6 +76,7 @@ def resolve_bank(
                 raise ScenarioError(f"fdi.bank: no generator '{n}' in {path.name}{did_you_mean(n, by_name)}")
             names.append(n)
             gens.append(by_name[n])
+    edges = singular_edges(model) if choice.inline else ()
     for i, g in enumerate(choice.inline):
         missing = [e for e in g.mso if e not in model.eq_index]
         if missing:
@@ -81,7 +84,15 @@ def resolve_bank(
                 f"fdi.bank[{len(choice.names) + i}]: equations {missing} are not in model '{model.name}'"
                 f"{did_you_mean(missing[0], model.eq_index)}"
             )
-        gen = residual_generator(model, g.mso, g.residual)
+        # a well-conditioned matching when there is one; the declared var_s otherwise (the
+        # user asked for this set), and the source says which singular edges it needs
+        gen = residual_generator(well_conditioned(model, edges), g.mso, g.residual)
+        if not gen.valid:
+            gen = residual_generator(model, g.mso, g.residual)
+            if gen.valid:
+                singular_used += [
+                    f"{e.equation}->{e.variable}" for e in uses_singular_edge(dict(gen.matching), edges)
+                ]
         if not gen.valid:
             raise ScenarioError(
                 f"fdi.bank[{len(choice.names) + i}]: no valid residual generator: {gen.reason}"
@@ -90,7 +101,8 @@ def resolve_bank(
         names.append(g.name or unique_names([*gens])[-1])
     if len(set(names)) != len(names):
         raise ScenarioError(f"fdi.bank: duplicate generator names {sorted(names)}")
-    return names, gens, "scenario list"
+    note = f" (singular var_s edges used: {', '.join(sorted(set(singular_used)))})" if singular_used else ""
+    return names, gens, "scenario list" + note
 
 
 def fdi_parameters(
