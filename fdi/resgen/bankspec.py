@@ -85,6 +85,33 @@ def write_bank_spec(
     Path(path).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
 
 
+def read_bank_file(path: str | Path) -> dict[str, Any]:
+    """The JSON of a bank file, its structure checked (every generator has ``mso`` and ``residual``).
+
+    Raises
+    ------
+    ModelError
+        Missing file, malformed JSON, or a malformed generator entry (with its index).
+    """
+    p = Path(path)
+    try:
+        data = json.loads(p.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ModelError(f"{p}: bank file not found") from None
+    except json.JSONDecodeError as exc:
+        raise ModelError(f"{p}:{exc.lineno}:{exc.colno}: malformed JSON: {exc.msg}") from None
+    if not isinstance(data, dict) or not isinstance(data.get("generators"), list):
+        raise ModelError(f"{p}: expected an object with a 'generators' list")
+    for k, entry in enumerate(data["generators"]):
+        if (
+            not isinstance(entry, dict)
+            or not isinstance(entry.get("mso"), list)
+            or not isinstance(entry.get("residual"), str)
+        ):
+            raise ModelError(f"{p}: generators[{k}]: needs 'mso' (a list of equations) and 'residual'")
+    return data
+
+
 def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str], list[ResidualGenerator]]:
     """Read a bank file and rebuild its generators on ``model``.
 
@@ -100,14 +127,7 @@ def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str],
         For a malformed file, unknown equations, or a generator without a valid matching.
     """
     p = Path(path)
-    try:
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ModelError(f"{p}: bank file not found") from None
-    except json.JSONDecodeError as exc:
-        raise ModelError(f"{p}:{exc.lineno}:{exc.colno}: malformed JSON: {exc.msg}") from None
-    if not isinstance(data, dict) or not isinstance(data.get("generators"), list):
-        raise ModelError(f"{p}: expected an object with a 'generators' list")
+    data = read_bank_file(p)
     var_s = data.get("var_s", "declared")
     if var_s not in ("declared", "well-conditioned"):
         raise ModelError(f"{p}: var_s must be 'declared' or 'well-conditioned', not {var_s!r}")
@@ -116,8 +136,6 @@ def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str],
     names, gens = [], []
     for k, entry in enumerate(data["generators"]):
         where = f"{p}: generators[{k}]"
-        if not isinstance(entry, dict) or "mso" not in entry or "residual" not in entry:
-            raise ModelError(f"{where}: needs 'mso' and 'residual'")
         missing = [e for e in entry["mso"] if e not in model.eq_index]
         if missing:
             raise ModelError(f"{where}: equations {missing} are not in model '{model.name}'")

@@ -59,19 +59,12 @@ def _screening_flight(path: Path, seed: int, duration: float):
 
 def _kept(path: Path, model, screen) -> list:
     """The generators of an existing bank that are still valid on ``model`` and pass screening."""
-    import json
-
-    from fdi.errors import ModelError
     from fdi.resgen import residual_generator
+    from fdi.resgen.bankspec import read_bank_file
 
-    try:
-        entries = json.loads(path.read_text(encoding="utf-8"))["generators"]
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        raise ModelError(f"{path}: not a bank file ({exc})") from None
+    entries = read_bank_file(path)["generators"]
     kept, dropped = [], []
-    for k, e in enumerate(entries):
-        if not isinstance(e, dict) or "mso" not in e or "residual" not in e:
-            raise ModelError(f"{path}: generators[{k}]: needs 'mso' and 'residual'")
+    for e in entries:
         missing = [q for q in e["mso"] if q not in model.eq_index]
         g = None if missing else residual_generator(model, e["mso"], e["residual"])
         if g is None or not g.valid:
