@@ -57,16 +57,24 @@ def _generators(model, report, which: str) -> dict:
     from collections import Counter
 
     from fdi.mso import mso_sets
-    from fdi.resgen import residual_generators
+    from fdi.resgen import ConditionedSearch
     from fdi.resgen.selection import select_residual_generators
 
     out: dict = {}
+    search = ConditionedSearch(model)
+    singular: dict[tuple, list[str]] = {}
     if which == "all" and report.mso.exact:
-        gens = [g for s in mso_sets(model) for g in residual_generators(model, s)]
+        gens = []
+        for s in mso_sets(model):
+            for r in sorted(s):
+                built = search.build(sorted(s), r)
+                gens.append(built.generator)
+                singular[(built.generator.mso, r)] = [f"{e.equation}->{e.variable}" for e in built.singular]
         out["residual_generators_source"] = "every (MSO, residual equation) pair"
     else:
+        # selection on the well-conditioned var_s, as testbed bank does
         sel = select_residual_generators(
-            model, [sorted(s) for s in mso_sets(model)] if report.mso.exact else None
+            search.strict, [sorted(s) for s in mso_sets(model)] if report.mso.exact else None
         )
         gens = sel.candidates if which == "all" else sel.selected
         out["residual_generators_source"] = (
@@ -75,7 +83,9 @@ def _generators(model, report, which: str) -> dict:
             else "test selection"
         )
         out["selection"] = sel.to_dict()
-    out["residual_generators"] = [g.to_dict() for g in gens]
+    out["residual_generators"] = [
+        {**g.to_dict(), "singular_edges": singular.get((g.mso, g.residual), [])} for g in gens
+    ]
     out["residual_generator_classes"] = dict(Counter(g.klass for g in gens))
     return out
 
@@ -122,8 +132,10 @@ def run(args: argparse.Namespace) -> int:
                 + ", ".join(f"{k} {v}" for k, v in data["residual_generator_classes"].items())
             )
             for g in data["residual_generators"]:
+                note = f" SINGULAR: {', '.join(g['singular_edges'])}" if g["singular_edges"] else ""
                 print(
                     f"  {g['residual']:>6} [{len(g['mso'])} eqs] {g['class']} states={','.join(g['dynamic']) or '-'}"
+                    + note
                 )
         for p in data.get("plots", []):
             print(f"wrote {p}")

@@ -20,8 +20,7 @@ import numpy as np
 
 from fdi.errors import ModelError, ScenarioError, did_you_mean
 from fdi.model import StructuralModel, load_model
-from fdi.model.conditioning import singular_edges, uses_singular_edge, well_conditioned
-from fdi.resgen import ResidualGenerator, residual_generator
+from fdi.resgen import ConditionedSearch, ResidualGenerator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash, unique_names
 from testbed.scenario import Binding, Scenario, ThresholdPolicy, bank_file, bind
 from testbed.truth.parameters import load_parameters, parameters_path
@@ -76,8 +75,9 @@ def resolve_bank(
                 raise ScenarioError(f"fdi.bank: no generator '{n}' in {path.name}{did_you_mean(n, by_name)}")
             names.append(n)
             gens.append(by_name[n])
-    edges = singular_edges(model) if choice.inline else ()
+    search = ConditionedSearch(model) if choice.inline else None
     for i, g in enumerate(choice.inline):
+        assert search is not None
         missing = [e for e in g.mso if e not in model.eq_index]
         if missing:
             raise ScenarioError(
@@ -86,13 +86,9 @@ def resolve_bank(
             )
         # a well-conditioned matching when there is one; the declared var_s otherwise (the
         # user asked for this set), and the source says which singular edges it needs
-        gen = residual_generator(well_conditioned(model, edges), g.mso, g.residual)
-        if not gen.valid:
-            gen = residual_generator(model, g.mso, g.residual)
-            if gen.valid:
-                singular_used += [
-                    f"{e.equation}->{e.variable}" for e in uses_singular_edge(dict(gen.matching), edges)
-                ]
+        built = search.build(g.mso, g.residual)
+        gen = built.generator
+        singular_used += [f"{e.equation}->{e.variable}" for e in built.singular]
         if not gen.valid:
             raise ScenarioError(
                 f"fdi.bank[{len(choice.names) + i}]: no valid residual generator: {gen.reason}"

@@ -156,3 +156,23 @@ def test_analysis_report_lists_the_singular_edges(flat) -> None:
     report = analyze(flat)
     assert [(e["equation"], e["variable"]) for e in report.to_dict()["singular_edges"]] == [("e1", "z")]
     assert "e1->z" in report.summary()
+
+
+def test_analyze_lists_which_generators_need_a_singular_edge(tmp_path) -> None:
+    import json
+    import subprocess
+    import sys
+
+    path = tmp_path / "flat_earth.yaml"
+    path.write_text(FLAT_EARTH)
+    out = subprocess.run(
+        [sys.executable, "-m", "testbed.cli", "analyze", str(path), "--json", "--residual-generators", "all"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert out.returncode == 0, out.stderr
+    gens = {(tuple(g["mso"]), g["residual"]): g for g in json.loads(out.stdout)["residual_generators"]}
+    mso = ("e1", "e2", "e3", "e4")
+    assert gens[(mso, "e3")]["singular_edges"] == ["e1->z"]  # only closes through z from e1
+    assert gens[(mso, "e1")]["singular_edges"] == []
