@@ -24,10 +24,16 @@ PLOTS = ("roc.png", "delay_ecdf.png", "detection_vs_magnitude.png", "confusion.p
 REPORT = "report.md"
 
 
-def _save(fig: Any, path: Path) -> None:
+def _save(fig: Any, path: Path) -> Path:
+    """Lay out, write atomically (temporary name, then rename) and close a figure."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp.png")
     fig.savefig(tmp, dpi=110)
     os.replace(tmp, path)
+    plt.close(fig)
+    return path
 
 
 def _bin_center(b: dict[str, Any]) -> float:
@@ -57,10 +63,7 @@ def plot_roc(summary: dict[str, Any], path: Path) -> Path:
         ax.set_title(f"{r['family']}: threshold multiplier sweep", fontsize=9)
         ax.grid(True, lw=0.3)
         ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    _save(fig, path)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_delay_ecdf(
@@ -101,10 +104,7 @@ def plot_delay_ecdf(
         )
         ax.grid(True, lw=0.3)
         ax.legend(fontsize=7, loc="upper left")
-    fig.tight_layout()
-    _save(fig, path)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_detection(summary: dict[str, Any], path: Path) -> Path:
@@ -141,10 +141,7 @@ def plot_detection(summary: dict[str, Any], path: Path) -> Path:
         ax.set_title(f"{d['family']}: {d['k']}/{d['n']} detected", fontsize=9)
         ax.grid(True, lw=0.3)
         ax.legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    _save(fig, path)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def plot_confusion(summary: dict[str, Any], path: Path) -> Path:
@@ -180,10 +177,7 @@ def plot_confusion(summary: dict[str, Any], path: Path) -> Path:
         f"isolation: {acc['k']}/{acc['n']} detected faults isolated correctly" if acc["n"] else "isolation",
         fontsize=9,
     )
-    fig.tight_layout()
-    _save(fig, path)
-    plt.close(fig)
-    return path
+    return _save(fig, path)
 
 
 def _f(x: float | None, fmt: str = ".3f") -> str:
