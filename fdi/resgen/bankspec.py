@@ -112,6 +112,17 @@ def read_bank_file(path: str | Path) -> dict[str, Any]:
     return data
 
 
+def rebuild_entry(model: StructuralModel, entry: dict[str, Any]) -> tuple[ResidualGenerator | None, str]:
+    """(generator, "") for a bank-file entry that is valid on ``model``, else (None, why)."""
+    missing = [e for e in entry["mso"] if e not in model.eq_index]
+    if missing:
+        return None, f"equations {missing} are not in model '{model.name}'"
+    g = residual_generator(model, entry["mso"], entry["residual"])
+    if not g.valid:
+        return None, f"no valid matching on the current model: {g.reason}"
+    return g, ""
+
+
 def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str], list[ResidualGenerator]]:
     """Read a bank file and rebuild its generators on ``model``.
 
@@ -135,13 +146,9 @@ def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str],
         model = well_conditioned(model, singular_edges(model))
     names, gens = [], []
     for k, entry in enumerate(data["generators"]):
-        where = f"{p}: generators[{k}]"
-        missing = [e for e in entry["mso"] if e not in model.eq_index]
-        if missing:
-            raise ModelError(f"{where}: equations {missing} are not in model '{model.name}'")
-        g = residual_generator(model, entry["mso"], entry["residual"])
-        if not g.valid:
-            raise ModelError(f"{where}: no valid matching on the current model: {g.reason}")
+        g, why = rebuild_entry(model, entry)
+        if g is None:
+            raise ModelError(f"{p}: generators[{k}]: {why}")
         gens.append(g)
         names.append(str(entry.get("name") or g.name))
     if len(set(names)) != len(names):

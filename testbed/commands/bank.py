@@ -59,19 +59,15 @@ def _screening_flight(path: Path, seed: int, duration: float):
 
 def _kept(path: Path, model, screen) -> list:
     """The generators of an existing bank that are still valid on ``model`` and pass screening."""
-    from fdi.resgen import residual_generator
-    from fdi.resgen.bankspec import read_bank_file
+    from fdi.resgen.bankspec import read_bank_file, rebuild_entry
 
-    entries = read_bank_file(path)["generators"]
     kept, dropped = [], []
-    for e in entries:
-        missing = [q for q in e["mso"] if q not in model.eq_index]
-        g = None if missing else residual_generator(model, e["mso"], e["residual"])
-        if g is None or not g.valid:
-            why = f"equations {missing} are not in the model" if g is None else g.reason
+    for e in read_bank_file(path)["generators"]:
+        g, why = rebuild_entry(model, e)
+        if g is None:
             dropped.append((e.get("name", e["residual"]), why))
-            continue
-        kept.append(g)
+        else:
+            kept.append(g)
     if screen is not None and kept:
         verdicts = screen(kept)
         for g, ok in zip(list(kept), verdicts, strict=True):
