@@ -8,12 +8,13 @@ once and cached; or the reference Python/numpy backend) --> BankResult.
 from .bank import BankResult, ResidualBank
 from .ir import GeneratorPlan, build_plan
 from .params import perturb_parameters
-from .solvers import FLAG_DLS, FLAG_NONFINITE, FLAG_PREVIOUS
+from .solvers import FLAG_DLS, FLAG_NONFINITE, FLAG_PREVIOUS, FLAG_STEP
 
 __all__ = [
     "FLAG_DLS",
     "FLAG_NONFINITE",
     "FLAG_PREVIOUS",
+    "FLAG_STEP",
     "BankResult",
     "GeneratorPlan",
     "ResidualBank",

@@ -15,8 +15,8 @@ from ..resgen.bankspec import unique_names
 from ..resgen.generator import ResidualGenerator
 from .ir import GeneratorPlan, build_plan
 from .program import BankProgram, build_program
-from .pyback import Integrator, PythonBank
-from .solvers import FLAG_DLS, FLAG_NONFINITE, FLAG_PREVIOUS
+from .pyback import INTEGRATORS, Integrator, PythonBank
+from .solvers import FLAG_DLS, FLAG_NONFINITE, FLAG_PREVIOUS, FLAG_STEP
 
 Backend = Literal["auto", "c", "python"]
 
@@ -93,7 +93,11 @@ class ResidualBank:
         Residual ids (default: unique ``r_<residual>_<size>`` names).
     parameters : mapping of str to float, optional
         Parameter values; default the model's nominal values. Unknown names are an error.
-    integrator : {"rk4", "euler"}
+    integrator : {"rk4", "euler", "trapezoidal", "backward-euler"}
+        Fixed-step integration of the dynamic variables at the sample rate. The implicit rules
+        (Newton per step) are for stiff dynamics such as a motor's electrical time constant far
+        below the sample period: "trapezoidal" is A-stable and second order (a very stiff mode
+        rings while it decays), "backward-euler" L-stable and first order.
     initial : mapping of str to float, optional
         Initial state values, by state name or ``"<residual id>.<state>"``; default mid-range
         of the declared envelope (no consistent initialisation is needed for index-1
@@ -133,10 +137,8 @@ class ResidualBank:
         initial: Mapping[str, float] | None = None,
         backend: Backend = "auto",
     ) -> None:
-        if integrator not in ("rk4", "euler"):
-            raise SolverError(
-                f"unknown integrator '{integrator}'{did_you_mean(integrator, ['rk4', 'euler'])}"
-            )
+        if integrator not in INTEGRATORS:
+            raise SolverError(f"unknown integrator '{integrator}'{did_you_mean(integrator, INTEGRATORS)}")
         if backend not in ("auto", "c", "python"):
             raise SolverError(f"unknown backend '{backend}'{did_you_mean(backend, ['auto', 'c', 'python'])}")
         if model.symbolic is None:
@@ -261,6 +263,7 @@ class ResidualBank:
                 "dls_fallbacks": int(((flags & FLAG_DLS) != 0).sum()),
                 "previous_value_fallbacks": int(((flags & FLAG_PREVIOUS) != 0).sum()),
                 "nonfinite": int(((flags & FLAG_NONFINITE) != 0).sum()),
+                "implicit_step_failures": int(((flags & FLAG_STEP) != 0).sum()),
                 "shared_free_steps": self._program.shared_steps if self._program is not None else None,
             },
         )

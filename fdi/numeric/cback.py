@@ -25,7 +25,7 @@ from sympy.printing.c import C99CodePrinter
 from ..errors import SolverError
 from .ir import Assign, LoopSolve, ScalarSolve, Step, step_outputs
 from .program import BankProgram
-from .pyback import Integrator
+from .pyback import IMPLICIT_FD, IMPLICIT_MAX_ITER, IMPLICIT_THETA, IMPLICIT_TOL, Integrator
 
 CFLAGS = ["-O2", "-fPIC", "-shared", "-fno-math-errno", "-fno-trapping-math"]
 
@@ -205,6 +205,9 @@ class _Gen:
         n_rhs_guess = max(1, self.ng)
         nloops_free = sum(1 for base, _ in self.loops if base == "s->G")
         rk4 = 1 if self.integrator == "rk4" else 0
+        implicit = 1 if self.integrator in IMPLICIT_THETA else 0
+        theta = IMPLICIT_THETA.get(self.integrator, 0.5)
+        maxns = max([len(g.states) for g in p.generators] + [1])
         guesses = self._guess_init(n_free_guess, n_rhs_guess)
         dispatch_rhs = "\n".join(f"    case {gi}: return rhs{gi}(s, xs, u, p, v, dxs);" for gi in range(ngen))
         dispatch_post = "\n".join(f"    case {gi}: return post{gi}(s, u, p, v, r);" for gi in range(ngen))
@@ -222,6 +225,12 @@ class _Gen:
 #define NRG {n_rhs_guess}
 #define NFL {max(1, nloops_free)}
 #define RK4 {rk4}
+#define IMPLICIT {implicit}
+#define THETA {theta!r}
+#define MAXNS {maxns}
+#define IMPLICIT_MAX_ITER {IMPLICIT_MAX_ITER}
+#define IMPLICIT_TOL {IMPLICIT_TOL!r}
+#define IMPLICIT_FD {IMPLICIT_FD!r}
 typedef void (*sysfn)(const double *, const double *, const double *, const double *, double *);
 typedef struct {{
   double G[NFG], GM[NFG], GR[NG][NRG];
@@ -342,6 +351,42 @@ static unsigned char owner_flags(int gi, const unsigned char *ff) {{
   }}
   return 0;
 }}
+/* one implicit step, x1 = x + h ((1 - THETA) f(x) + THETA f(x1)): Newton with a
+   forward-difference Jacobian, as fdi.numeric.pyback._implicit_step; when it does not
+   converge the state keeps its previous value and flag 8 is raised */
+static unsigned char implicit_step(int gi, Bank *s, double *xs, const double *f0, double h,
+                               const double *u, const double *p, double *v) {{
+  int n = nstates[gi], ok = 0;
+  double x0[MAXNS], f[MAXNS], fp[MAXNS], xp[MAXNS], g[MAXNS], cand[MAXNS], J[MAXNS * MAXNS];
+  unsigned char flags = 0;
+  memcpy(x0, xs, n * sizeof(double));
+  for (int it = 0; it < IMPLICIT_MAX_ITER; it++) {{
+    flags |= rhs_any(gi, s, xs, u, p, v, f);
+    for (int i = 0; i < n; i++) g[i] = xs[i] - x0[i] - h * ((1.0 - THETA) * f0[i] + THETA * f[i]);
+    if (!allfinite(n, g)) break;
+    for (int j = 0; j < n; j++) {{
+      double d = IMPLICIT_FD * fmax(1.0, fabs(xs[j]));
+      memcpy(xp, xs, n * sizeof(double));
+      xp[j] += d;
+      rhs_any(gi, s, xp, u, p, v, fp);
+      for (int i = 0; i < n; i++) J[i * n + j] = (i == j ? 1.0 : 0.0) - THETA * h * (fp[i] - f[i]) / d;
+    }}
+    if (!allfinite(n * n, J)) break;
+    for (int i = 0; i < n; i++) g[i] = -g[i];
+    if (gauss(n, J, g)) break;
+    for (int i = 0; i < n; i++) cand[i] = xs[i] + g[i];
+    if (!allfinite(n, cand)) break;
+    int small = 1;
+    for (int i = 0; i < n; i++) {{
+      if (!(fabs(g[i]) <= IMPLICIT_TOL * (1.0 + fabs(cand[i])))) small = 0;
+      xs[i] = cand[i];
+    }}
+    if (small) {{ ok = 1; break; }}
+  }}
+  (void)IMPLICIT;
+  if (!ok) memcpy(xs, x0, n * sizeof(double));
+  return ok ? flags : (unsigned char)(flags | 8);
+}}
 int bank_size(void) {{ return (int)sizeof(Bank); }}
 int bank_nstates(void) {{ return NST; }}
 void bank_init(Bank *s, const double *x0) {{
@@ -385,7 +430,9 @@ void bank_step(Bank *s, double t, const double *u, const double *p, double *r, u
     if (ns > 0) {{
       if (s->started) {{
         double h = t - s->tprev;
-        if (!RK4) {{
+        if (IMPLICIT) {{
+          flags[gi] |= implicit_step(gi, s, xs, dx, h, u, p, v);
+        }} else if (!RK4) {{
           for (int i = 0; i < ns; i++) xs[i] += h * dx[i];
         }} else {{
           for (int i = 0; i < ns; i++) x1[i] = xs[i] + 0.5 * h * dx[i];

@@ -2,9 +2,9 @@
 
 State-free steps are evaluated vectorised over the log (numpy); Newton-solved steps run per
 sample with a warm start; each generator's states are integrated sample by sample with
-explicit Euler or classical RK4, the known signals being interpolated linearly inside a step
-(RK4 stages at ``t + h/2`` use the midpoint of consecutive samples). Batch and streaming
-execute the same arithmetic in the same order.
+explicit Euler, classical RK4, or the implicit trapezoidal rule or backward Euler, the known signals being
+interpolated inside a step (RK4 stages at ``t + h/2`` use a causal cubic midpoint of the
+samples). Batch and streaming execute the same arithmetic in the same order.
 """
 
 from __future__ import annotations
@@ -20,9 +20,19 @@ import sympy as sp
 
 from .ir import Assign, LoopSolve, ScalarSolve, Step
 from .program import BankProgram, GeneratorProgram
-from .solvers import FLAG_NONFINITE, FLAG_PREVIOUS, newton_solve
+from .solvers import COND_MAX, FLAG_NONFINITE, FLAG_PREVIOUS, FLAG_STEP, newton_solve
 
-Integrator = Literal["euler", "rk4"]
+Integrator = Literal["euler", "rk4", "trapezoidal", "backward-euler"]
+INTEGRATORS: tuple[str, ...] = ("rk4", "euler", "trapezoidal", "backward-euler")
+IMPLICIT_THETA = {"trapezoidal": 0.5, "backward-euler": 1.0}
+"""theta of the implicit rules x1 = x + h ((1 - theta) f(x) + theta f(x1))."""
+
+IMPLICIT_MAX_ITER = 10
+"""Newton iterations of one implicit step."""
+IMPLICIT_TOL = 1e-10
+"""An implicit step has converged when every update is below IMPLICIT_TOL * (1 + |x|)."""
+IMPLICIT_FD = 1e-7
+"""Relative forward-difference step of the implicit-step Jacobian."""
 
 _MATH = [{"atan2": math.atan2, "sign": lambda x: math.copysign(1.0, x) if x else 0.0}, "math"]
 
@@ -160,6 +170,53 @@ class _Generator:
                 else:
                     flags |= _solve(cs, env)
         return [env[d] for d in self.g.derivatives], flags
+
+
+def _implicit_step(
+    gen: _Generator, x: list[float], f0: list[float], h: float, env: Mapping[str, float], theta: float
+) -> tuple[list[float], int]:
+    """One implicit step ``x1 = x + h ((1 - theta) f(x) + theta f(x1))``.
+
+    theta = 1/2 is the trapezoidal rule (A-stable, second order; a very stiff mode rings,
+    decaying by (1 - h|l|/2) / (1 + h|l|/2) per step), theta = 1 backward Euler (L-stable,
+    first order: stiff modes are damped at once). Newton from ``x`` with a forward-difference
+    Jacobian of the right-hand side; the flags are those of the unperturbed evaluations, plus
+    FLAG_STEP when Newton does not converge (the state then keeps its previous value). The C
+    backend runs the same iteration.
+    """
+    n = len(x)
+    xn = list(x)
+    flags = 0
+    ok = False
+    with np.errstate(all="ignore"):
+        for _ in range(IMPLICIT_MAX_ITER):
+            f, fl = gen.rhs_eval(xn, dict(env))
+            flags |= fl
+            g = np.array([xn[i] - x[i] - h * ((1.0 - theta) * f0[i] + theta * f[i]) for i in range(n)])
+            if not np.all(np.isfinite(g)):
+                break
+            jac = np.eye(n)
+            for j in range(n):
+                d = IMPLICIT_FD * max(1.0, abs(xn[j]))
+                xp = list(xn)
+                xp[j] += d
+                fp, _ = gen.rhs_eval(xp, dict(env))
+                for i in range(n):
+                    jac[i, j] -= theta * h * (fp[i] - f[i]) / d
+            if not np.all(np.isfinite(jac)) or np.linalg.cond(jac) > COND_MAX:
+                break
+            try:
+                step = np.linalg.solve(jac, -g)
+            except np.linalg.LinAlgError:
+                break
+            cand = [xn[i] + float(step[i]) for i in range(n)]
+            if not all(math.isfinite(c) for c in cand):
+                break
+            xn = cand
+            if all(abs(float(step[i])) <= IMPLICIT_TOL * (1.0 + abs(xn[i])) for i in range(n)):
+                ok = True
+                break
+    return (xn, flags) if ok else (list(x), flags | FLAG_STEP)
 
 
 def _scalar_env(
@@ -322,6 +379,8 @@ class PythonBank:
     ) -> tuple[list[float], int]:
         if self.integrator == "euler":
             return [xi + h * d for xi, d in zip(x, k1, strict=True)], 0
+        if self.integrator in IMPLICIT_THETA:
+            return _implicit_step(gen, x, k1, h, nxt(), IMPLICIT_THETA[self.integrator])
         em = mid()
         k2, f2 = gen.rhs_eval([xi + 0.5 * h * d for xi, d in zip(x, k1, strict=True)], dict(em))
         k3, f3 = gen.rhs_eval([xi + 0.5 * h * d for xi, d in zip(x, k2, strict=True)], dict(em))

@@ -17,6 +17,8 @@ FLAG_PREVIOUS = 2
 """The solve failed; the previous value was kept."""
 FLAG_NONFINITE = 4
 """The residual or a state is not finite (domain error)."""
+FLAG_STEP = 8
+"""An implicit integration step did not converge; the state kept its previous value."""
 
 COND_MAX = 1e12
 

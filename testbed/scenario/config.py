@@ -26,7 +26,7 @@ QUANTILE_METHODS: tuple[str, ...] = get_args(QuantileMethod)
 FilterKind = Literal["persistence", "cusum"]
 FILTER_KINDS: tuple[str, ...] = get_args(FilterKind)
 #: Integrators the residual bank accepts (``fdi.numeric.ResidualBank(integrator=...)``).
-INTEGRATORS: tuple[str, ...] = ("rk4", "euler")
+INTEGRATORS: tuple[str, ...] = ("rk4", "euler", "trapezoidal", "backward-euler")
 
 
 @dataclass(frozen=True)

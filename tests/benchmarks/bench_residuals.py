@@ -25,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 from fdi.model import load_model  # noqa: E402
 from fdi.numeric import ResidualBank  # noqa: E402
 from fdi.numeric.ir import Assign, LoopSolve, build_plan  # noqa: E402
+from fdi.numeric.pyback import INTEGRATORS  # noqa: E402
 from fdi.numeric.solvers import newton_solve  # noqa: E402
 from fdi.resgen.bankspec import load_bank_spec  # noqa: E402
 
@@ -112,7 +113,7 @@ def main() -> None:
     n = len(t)
     print(f"bank: {len(gens)} generators of the UAV model; log {t[-1]:.0f} s at 100 Hz ({n} samples)")
     rows = []
-    for integ in ("rk4", "euler"):
+    for integ in INTEGRATORS:
         t0 = time.perf_counter()
         bank = ResidualBank(model, gens, names=names, integrator=integ, backend="c")
         build = time.perf_counter() - t0
@@ -141,10 +142,12 @@ def main() -> None:
             g.step(env, 0.01)
     naive_sample = (time.perf_counter() - t0) / m
     naive_batch_xrt = 0.01 / naive_sample
-    print(f"{'integrator':>10} {'build s':>8} {'batch s':>8} {'x real time':>12} {'stream us/sample':>17}")
+    print(f"{'integrator':>14} {'build s':>8} {'batch s':>8} {'x real time':>12} {'stream us/sample':>17}")
     for integ, build, batch, xrt, ps in rows:
-        print(f"{integ:>10} {build:8.2f} {batch:8.3f} {xrt:12.0f} {ps * 1e6:17.1f}")
-    print(f"naive per-sample lambdify: {naive_sample * 1e6:.0f} us/sample ({naive_batch_xrt:.1f}x real time)")
+        print(f"{integ:>14} {build:8.2f} {batch:8.3f} {xrt:12.0f} {ps * 1e6:17.1f}")
+    print(
+        f"naive per-sample lambdify, explicit Euler: {naive_sample * 1e6:.0f} us/sample ({naive_batch_xrt:.1f}x real time)"
+    )
     for integ, _, _, xrt, ps in rows:
         print(
             f"ratio vs naive ({integ}): batch {xrt / naive_batch_xrt:.0f}x faster, streaming {naive_sample / ps:.0f}x faster"

@@ -13,9 +13,17 @@ T_END, RATE = 20.0, 100.0
 
 
 def dc_motor(
-    params: dict[str, float], *, fault_e1: float = 0.0, t_fault: float = 10.0
+    params: dict[str, float],
+    *,
+    fault_e1: float = 0.0,
+    t_fault: float = 10.0,
+    t_end: float = T_END,
+    method: str = "DOP853",
 ) -> tuple[np.ndarray, dict]:
-    """V = I R + L dI + Ka I w (+ fault), Tm = Ka I^2, J dw = T - b w, T = Tm - Tl."""
+    """V = I R + L dI + Ka I w (+ fault), Tm = Ka I^2, J dw = T - b w, T = Tm - Tl.
+
+    ``method="Radau"`` for a stiff motor (small L).
+    """
     Ka, b, R, J, L = (params[k] for k in ("Ka", "b", "R", "J", "L"))
 
     def volt(t):
@@ -31,9 +39,9 @@ def dc_motor(
         dw = (Ka * i * i - load(t) - b * w) / J
         return [di, dw]
 
-    t = np.arange(0.0, T_END + 1e-9, 1.0 / RATE)
+    t = np.arange(0.0, t_end + 1e-9, 1.0 / RATE)
     sol = solve_ivp(
-        f, (0.0, T_END), [1.0, 50.0], t_eval=t, rtol=1e-11, atol=1e-12, method="DOP853", max_step=0.01
+        f, (0.0, t_end), [1.0, 50.0], t_eval=t, rtol=1e-11, atol=1e-12, method=method, max_step=0.01
     )
     i, w = sol.y
     T = Ka * i**2 - load(t)
