@@ -53,6 +53,12 @@ class _Printer(C99CodePrinter):
             return f"(1.0/sqrt({self._print(base)}))"
         return super()._print_Pow(expr)
 
+    def _print_Pi(self, expr: sp.Expr) -> str:  # M_PI is not ISO C
+        return "3.14159265358979323846"
+
+    def _print_Exp1(self, expr: sp.Expr) -> str:
+        return "2.71828182845904523536"
+
     def _print_sign(self, expr: sp.Expr) -> str:
         a = self._print(expr.args[0])
         return f"(double)(({a}) > 0) - (double)(({a}) < 0)"
@@ -67,6 +73,63 @@ def _c(expr: sp.Expr, names: Mapping[str, str]) -> tuple[list[str], str]:
     reps, (red,) = sp.cse([expr.xreplace(sub)], symbols=sp.numbered_symbols("t_"))
     lines = [f"double {_PRINTER.doprint(k)} = {_PRINTER.doprint(v)};" for k, v in reps]
     return lines, _PRINTER.doprint(red)
+
+
+_SOLVE_SYS = r"""static unsigned char solve_sys(int n, sysfn F, sysfn J, const double *u, const double *p, const double *v, double *x0) {
+  double x[32], f[32], jac[1024], b[32];
+  if (n > 32) return 3;
+  memcpy(x, x0, n * sizeof(double));
+  int ok = 0;
+  for (int it = 0; it < 30; it++) {
+    F(x, u, p, v, f);
+    if (!allfinite(n, f)) break;
+    J(x, u, p, v, jac);
+    if (!allfinite(n * n, jac)) break;
+    for (int i = 0; i < n; i++) b[i] = -f[i];
+    if (gauss(n, jac, b)) break;
+    int small = 1;
+    for (int i = 0; i < n; i++) { x[i] += b[i]; if (!(fabs(b[i]) <= 1e-11 * (1.0 + fabs(x[i])))) small = 0; }
+    if (small) { F(x, u, p, v, f); ok = allfinite(n, f); break; }
+  }
+  if (ok) { memcpy(x0, x, n * sizeof(double)); return 0; }
+  /* damped least squares (Levenberg-Marquardt) from the previous value */
+  memcpy(x, x0, n * sizeof(double));
+  double lam = 1e-3, cost = 0.0, xn[32], fn[32], a[1024];
+  F(x, u, p, v, f);
+  if (!allfinite(n, f)) return 3;
+  for (int i = 0; i < n; i++) cost += f[i] * f[i];
+  for (int it = 0; it < 200; it++) {
+    J(x, u, p, v, jac);
+    if (!allfinite(n * n, jac)) return 3;
+    for (int i = 0; i < n; i++) {
+      double g = 0.0;
+      for (int k = 0; k < n; k++) g += jac[k * n + i] * f[k];
+      b[i] = -g;
+      for (int j = 0; j < n; j++) {
+        double s2 = 0.0;
+        for (int k = 0; k < n; k++) s2 += jac[k * n + i] * jac[k * n + j];
+        a[i * n + j] = s2 + (i == j ? lam : 0.0);
+      }
+    }
+    if (gauss(n, a, b) == 1) { lam *= 10.0; continue; }
+    for (int i = 0; i < n; i++) xn[i] = x[i] + b[i];
+    F(xn, u, p, v, fn);
+    double cn = 0.0;
+    if (allfinite(n, fn)) for (int i = 0; i < n; i++) cn += fn[i] * fn[i]; else cn = INFINITY;
+    if (cn < cost) {
+      int small = 1;
+      for (int i = 0; i < n; i++) { if (!(fabs(b[i]) <= 1e-11 * (1.0 + fabs(xn[i])))) small = 0; x[i] = xn[i]; f[i] = fn[i]; }
+      cost = cn; lam = lam / 3.0 > 1e-12 ? lam / 3.0 : 1e-12;
+      if (small || cost < 1e-24) break;
+    } else { lam *= 4.0; if (lam > 1e12) break; }
+  }
+  double xx = 0.0;
+  for (int i = 0; i < n; i++) xx += x[i] * x[i];
+  if (cost < 1e-16 * (1.0 + xx)) { memcpy(x0, x, n * sizeof(double)); return 1; }
+  return 3;
+}
+"""
+"""Newton, then damped least squares, for algebraic loops (emitted only when a bank has one)."""
 
 
 class _Gen:
@@ -110,7 +173,8 @@ class _Gen:
             names[u] = f"x[{k}]"
         n = len(unknowns)
         out = [
-            f"static void loopF{idx}(const double *x, const double *u, const double *p, const double *v, double *F) {{"
+            f"static void loopF{idx}(const double *x, const double *u, const double *p, const double *v, double *F) {{",
+            "  (void)x; (void)u; (void)p; (void)v;",
         ]
         for i, e in enumerate(f):
             lines, red = _c(e, names)
@@ -119,6 +183,7 @@ class _Gen:
         out.append(
             f"static void loopJ{idx}(const double *x, const double *u, const double *p, const double *v, double *J) {{"
         )
+        out.append("  (void)x; (void)u; (void)p; (void)v;")
         for i in range(n):
             for k in range(n):
                 lines, red = _c(j[i][k], names)
@@ -181,6 +246,7 @@ class _Gen:
             gen_fns += [
                 f"static unsigned char rhs{gi}(Bank *s, const double *xs, const double *u, const double *p, double *v, double *dxs) {{",
                 "  unsigned char flags = 0;",
+                "  (void)s; (void)xs; (void)u; (void)p; (void)v; (void)dxs;",
                 *ld,
                 *("  " + ln for ln in rhs_body),
                 *dd,
@@ -188,6 +254,7 @@ class _Gen:
                 "}",
                 f"static unsigned char post{gi}(Bank *s, const double *u, const double *p, double *v, double *r) {{",
                 "  unsigned char flags = 0;",
+                "  (void)s; (void)u; (void)p; (void)v;",
                 *("  " + ln for ln in post_body),
                 "  {",
                 *("    " + ln for ln in lines),
@@ -213,6 +280,7 @@ class _Gen:
         dispatch_post = "\n".join(f"    case {gi}: return post{gi}(s, u, p, v, r);" for gi in range(ngen))
         nstates = ", ".join(str(len(g.states)) for g in p.generators) or "0"
         offs = ", ".join(str(o) for o in state_off) or "0"
+        solve_sys_src = _SOLVE_SYS if self.loops else ""
         src = f"""/* generated by fdi.numeric.cback: do not edit */
 #include <math.h>
 #include <string.h>
@@ -253,7 +321,8 @@ static int gauss(int n, double *A, double *b) {{
       for (int k = 0; k < n; k++) {{ double t = A[c * n + k]; A[c * n + k] = A[piv * n + k]; A[piv * n + k] = t; }}
       double t = b[c]; b[c] = b[piv]; b[piv] = t;
     }}
-    if (best > amax) amax = best; if (best < amin) amin = best;
+    if (best > amax) amax = best;
+    if (best < amin) amin = best;
     for (int r = c + 1; r < n; r++) {{
       double f = A[r * n + c] / A[c * n + c];
       for (int k = c; k < n; k++) A[r * n + k] -= f * A[c * n + k];
@@ -269,62 +338,10 @@ static int gauss(int n, double *A, double *b) {{
   return 0;
 }}
 static int allfinite(int n, const double *a) {{ for (int i = 0; i < n; i++) if (!isfinite(a[i])) return 0; return 1; }}
-static unsigned char solve_sys(int n, sysfn F, sysfn J, const double *u, const double *p, const double *v, double *x0) {{
-  double x[32], f[32], jac[1024], b[32];
-  if (n > 32) return 3;
-  memcpy(x, x0, n * sizeof(double));
-  int ok = 0;
-  for (int it = 0; it < 30; it++) {{
-    F(x, u, p, v, f);
-    if (!allfinite(n, f)) break;
-    J(x, u, p, v, jac);
-    if (!allfinite(n * n, jac)) break;
-    for (int i = 0; i < n; i++) b[i] = -f[i];
-    if (gauss(n, jac, b)) break;
-    int small = 1;
-    for (int i = 0; i < n; i++) {{ x[i] += b[i]; if (!(fabs(b[i]) <= 1e-11 * (1.0 + fabs(x[i])))) small = 0; }}
-    if (small) {{ F(x, u, p, v, f); ok = allfinite(n, f); break; }}
-  }}
-  if (ok) {{ memcpy(x0, x, n * sizeof(double)); return 0; }}
-  /* damped least squares (Levenberg-Marquardt) from the previous value */
-  memcpy(x, x0, n * sizeof(double));
-  double lam = 1e-3, cost = 0.0, xn[32], fn[32], a[1024];
-  F(x, u, p, v, f);
-  if (!allfinite(n, f)) return 3;
-  for (int i = 0; i < n; i++) cost += f[i] * f[i];
-  for (int it = 0; it < 200; it++) {{
-    J(x, u, p, v, jac);
-    if (!allfinite(n * n, jac)) return 3;
-    for (int i = 0; i < n; i++) {{
-      double g = 0.0;
-      for (int k = 0; k < n; k++) g += jac[k * n + i] * f[k];
-      b[i] = -g;
-      for (int j = 0; j < n; j++) {{
-        double s2 = 0.0;
-        for (int k = 0; k < n; k++) s2 += jac[k * n + i] * jac[k * n + j];
-        a[i * n + j] = s2 + (i == j ? lam : 0.0);
-      }}
-    }}
-    if (gauss(n, a, b) == 1) {{ lam *= 10.0; continue; }}
-    for (int i = 0; i < n; i++) xn[i] = x[i] + b[i];
-    F(xn, u, p, v, fn);
-    double cn = 0.0;
-    if (allfinite(n, fn)) for (int i = 0; i < n; i++) cn += fn[i] * fn[i]; else cn = INFINITY;
-    if (cn < cost) {{
-      int small = 1;
-      for (int i = 0; i < n; i++) {{ if (!(fabs(b[i]) <= 1e-11 * (1.0 + fabs(xn[i])))) small = 0; x[i] = xn[i]; f[i] = fn[i]; }}
-      cost = cn; lam = lam / 3.0 > 1e-12 ? lam / 3.0 : 1e-12;
-      if (small || cost < 1e-24) break;
-    }} else {{ lam *= 4.0; if (lam > 1e12) break; }}
-  }}
-  double xx = 0.0;
-  for (int i = 0; i < n; i++) xx += x[i] * x[i];
-  if (cost < 1e-16 * (1.0 + xx)) {{ memcpy(x0, x, n * sizeof(double)); return 1; }}
-  return 3;
-}}
-{chr(10).join(helpers)}
+{solve_sys_src}{chr(10).join(helpers)}
 static void free_eval(Bank *s, const double *u, const double *p, double *v, int mid) {{
   unsigned char flags = 0;
+  (void)s; (void)u; (void)p; (void)v;
   if (!mid) {{
 {chr(10).join("    " + ln for ln in free_body)}
   }} else {{
@@ -346,6 +363,7 @@ static unsigned char post_any(int gi, Bank *s, const double *u, const double *p,
   return 0;
 }}
 static unsigned char owner_flags(int gi, const unsigned char *ff) {{
+  (void)ff;
   switch (gi) {{
 {chr(10).join(f"    case {gi}: return {owner_flags[gi]};" for gi in range(ngen))}
   }}
@@ -464,7 +482,7 @@ void bank_run(Bank *s, int n, const double *t, const double *U, const double *p,
         return src
 
     def _guess_init(self, n_free: int, n_rhs: int) -> str:
-        lines = ["static void init_guesses(Bank *s) {"]
+        lines = ["static void init_guesses(Bank *s) {", "  (void)s;"]
         for idx, (base, st) in enumerate(self.loops):
             unknowns = st.vars if isinstance(st, LoopSolve) else (st.var,)
             g0 = self.guess_slots[idx]

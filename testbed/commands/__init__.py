@@ -9,6 +9,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "testbed.commands.analyze",
     "testbed.commands.lint",
     "testbed.commands.bank",
+    "testbed.commands.codegen",
     "testbed.commands.mso",
     "testbed.commands.fly",
     "testbed.commands.run",

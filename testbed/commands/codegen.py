@@ -1,0 +1,54 @@
+"""``testbed codegen MODEL --out DIR``: a residual bank as standalone C for a flight computer.
+
+Writes ``<name>.c`` and ``<name>.h`` (see :func:`fdi.numeric.export.export_c`): the same code
+the C backend runs, needing only libm, with the input, parameter, residual and state tables.
+The bank file defaults to the model's sibling ``<model>.bank.json`` (written by ``testbed bank``).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    from fdi.numeric.pyback import INTEGRATORS
+
+    p = sub.add_parser(
+        "codegen",
+        help="export a residual bank as standalone C (streaming step function, libm only)",
+        description="Export a model's residual bank as a self-contained C source and header.",
+    )
+    p.add_argument("model", type=Path, help="native model file")
+    p.add_argument("--bank", type=Path, default=None, help="bank file (default: MODEL's .bank.json)")
+    p.add_argument("--out", required=True, type=Path, help="directory to write the files into")
+    p.add_argument(
+        "--integrator", choices=INTEGRATORS, default="rk4", help="integrator of the dynamic variables"
+    )
+    p.add_argument("--name", default="residual_bank", help="base name of the files (a C identifier)")
+    p.set_defaults(func=run)
+
+
+def default_bank(model: Path) -> Path:
+    """``fdi/models/x.yaml`` -> ``fdi/models/x.bank.json``."""
+    return model.with_name(model.name.rsplit(".", 1)[0] + ".bank.json")
+
+
+def run(args: argparse.Namespace) -> int:
+    from fdi.errors import ModelError
+    from fdi.model import load_model
+    from fdi.numeric import ResidualBank
+    from fdi.numeric.export import export_c
+    from fdi.resgen.bankspec import load_bank_spec
+
+    model = load_model(args.model)
+    bank_path = args.bank or default_bank(args.model)
+    if args.bank is None and not bank_path.exists():
+        raise ModelError(
+            f"{args.model}: no bank file {bank_path}; pass --bank FILE (written by 'testbed bank')"
+        )
+    names, gens = load_bank_spec(bank_path, model)
+    bank = ResidualBank(model, gens, names=names, integrator=args.integrator, backend="python")
+    out = export_c(bank, args.out, name=args.name)
+    print(f"codegen: {out.summary()}")
+    return 0

@@ -1,0 +1,38 @@
+"""``testbed codegen``: the shipped UAV bank as standalone C that compiles warning-free."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import pytest
+
+from testbed.cli import main
+
+CC = shutil.which("cc") or shutil.which("gcc")
+
+
+@pytest.mark.skipif(CC is None, reason="no C compiler")
+def test_uav_bank_exports_and_compiles(tmp_path, capsys) -> None:
+    assert main(["codegen", "fdi/models/fixed_wing_uav.yaml", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "43 residuals" in out and "integrator rk4" in out
+    proc = subprocess.run(
+        [CC, "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-c", "-o", str(tmp_path / "rb.o"),
+         str(tmp_path / "residual_bank.c")],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_missing_bank_file_is_exit_2(tmp_path, capsys) -> None:
+    assert main(["codegen", "fdi/models/examples/dc_motor.yaml", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "no bank file" in err and "dc_motor.bank.json" in err and "Traceback" not in err
+    assert not list(tmp_path.iterdir())  # nothing half-written
+
+
+def test_bad_name_is_exit_2(tmp_path, capsys) -> None:
+    args = ["codegen", "fdi/models/fixed_wing_uav.yaml", "--out", str(tmp_path), "--name", "9bank"]
+    assert main(args) == 2
+    assert "not a C identifier" in capsys.readouterr().err
