@@ -102,6 +102,70 @@ class NaiveGenerator:
         return self.res(*[env[a] for a in self.res_args])
 
 
+TIMING_DRIVER = r"""
+#define _POSIX_C_SOURCE 199309L
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include "residual_bank.h"
+int main(int argc, char **argv) {
+  FILE *f = fopen(argv[1], "rb");
+  int n;
+  if (!f || fread(&n, sizeof n, 1, f) != 1) return 1;
+  double *t = malloc(sizeof(double) * n), *U = malloc(sizeof(double) * (size_t)n * RB_NINPUTS);
+  if (fread(t, sizeof(double), n, f) != (size_t)n) return 1;
+  if (fread(U, sizeof(double), (size_t)n * RB_NINPUTS, f) != (size_t)n * RB_NINPUTS) return 1;
+  Bank *b = malloc(bank_size());
+  double r[RB_NRESIDUALS], acc = 0.0, us[5];
+  unsigned char fl[RB_NRESIDUALS];
+  for (int rep = 0; rep < 5; rep++) {  /* median of 5 passes over the log */
+    bank_init(b, rb_initial_state);
+    struct timespec a, z;
+    clock_gettime(CLOCK_MONOTONIC, &a);
+    for (int k = 0; k < n; k++) {
+      bank_step(b, t[k], U + (size_t)k * RB_NINPUTS, rb_parameter_values, r, fl);
+      acc += r[0];
+    }
+    clock_gettime(CLOCK_MONOTONIC, &z);
+    us[rep] = ((z.tv_sec - a.tv_sec) * 1e9 + (z.tv_nsec - a.tv_nsec)) / n / 1e3;
+  }
+  for (int i = 0; i < 5; i++)
+    for (int j = i + 1; j < 5; j++)
+      if (us[j] < us[i]) { double x = us[i]; us[i] = us[j]; us[j] = x; }
+  printf("%.6f %g\n", us[2], acc);
+  return 0;
+}
+"""
+
+
+def native_stream_us(model, gens, names, t, sig, integrator: str) -> float | None:
+    """Per-sample cost of the exported C (``testbed codegen``) in a plain C loop, no Python."""
+    import shutil
+    import subprocess
+    import tempfile
+
+    from fdi.numeric.export import export_c
+
+    cc = shutil.which("cc") or shutil.which("gcc")
+    if cc is None:
+        return None
+    bank = ResidualBank(model, gens, names=names, integrator=integrator, backend="python")
+    with tempfile.TemporaryDirectory() as tmp:
+        d = Path(tmp)
+        export_c(bank, d)
+        (d / "drv.c").write_text(TIMING_DRIVER, encoding="utf-8")
+        exe = d / "drv"
+        subprocess.run(
+            [cc, "-O2", "-fno-math-errno", "-fno-trapping-math", "-o", str(exe), str(d / "drv.c"),
+             str(d / "residual_bank.c"), "-lm"],
+            check=True,
+        )  # fmt: skip
+        u = np.ascontiguousarray(np.array([sig[k] for k in bank.program.inputs]).T, dtype="<f8")
+        (d / "in.bin").write_bytes(np.int32(len(t)).tobytes() + t.astype("<f8").tobytes() + u.tobytes())
+        out = subprocess.run([str(exe), str(d / "in.bin")], check=True, capture_output=True, text=True)
+        return float(out.stdout.split()[0])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="60 s log instead of 300 s")
@@ -152,6 +216,14 @@ def main() -> None:
         print(
             f"ratio vs naive ({integ}): batch {xrt / naive_batch_xrt:.0f}x faster, streaming {naive_sample / ps:.0f}x faster"
         )
+    for integ in ("rk4", "euler"):
+        us = native_stream_us(model, gens, names, t, sig, integ)
+        if us is not None:
+            ctypes_us = next(ps for i, _, _, _, ps in rows if i == integ) * 1e6
+            print(
+                f"exported C ({integ}, testbed codegen) in a plain C loop: {us:.2f} us/sample "
+                f"({0.01 / (us * 1e-6):.0f}x real time at 100 Hz); through ctypes {ctypes_us:.2f} us/sample"
+            )
     print("targets: batch >= 10000x real time; streaming < 1000 us per sample for the whole bank")
 
 
