@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ..errors import SolverError
 from .bank import ResidualBank
-from .cback import _Gen
+from .csource import CSource
 from .solvers import FLAG_DLS, FLAG_NONFINITE, FLAG_PREVIOUS, FLAG_STEP
 
 _IDENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
@@ -86,7 +86,7 @@ def export_c(bank: ResidualBank, directory: str | Path, *, name: str = "residual
     if not _IDENT.match(name):
         raise SolverError(f"export name {name!r} is not a C identifier")
     program = bank.program
-    source = _Gen(program, bank.integrator).source()
+    source = CSource(program, bank.integrator).source()
     inputs = tuple(program.inputs)
     params = tuple(program.parameters)
     states = tuple(f"{g.name}.{s}" for g in program.generators for s in g.state_names)
