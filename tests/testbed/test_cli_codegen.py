@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
+import sys
 
 import pytest
 
@@ -36,3 +38,15 @@ def test_bad_name_is_exit_2(tmp_path, capsys) -> None:
     args = ["codegen", "fdi/models/fixed_wing_uav.yaml", "--out", str(tmp_path), "--name", "9bank"]
     assert main(args) == 2
     assert "not a C identifier" in capsys.readouterr().err
+
+
+def test_export_is_identical_across_processes(tmp_path) -> None:
+    """Byte-identical C whatever the interpreter's hash seed (reviewable diffs, stable builds)."""
+    texts = []
+    for seed in ("1", "2"):
+        out = tmp_path / seed
+        code = f"from testbed.cli import main; raise SystemExit(main(['codegen', 'fdi/models/fixed_wing_uav.yaml', '--out', {str(out)!r}]))"
+        env = dict(os.environ, PYTHONHASHSEED=seed)
+        subprocess.run([sys.executable, "-c", code], check=True, env=env, capture_output=True)
+        texts.append(((out / "residual_bank.c").read_bytes(), (out / "residual_bank.h").read_bytes()))
+    assert texts[0] == texts[1]
