@@ -4,7 +4,8 @@ Run as ``python tests/benchmarks/bench_mso.py [--quick]`` (not collected by pyte
 
 Models: FDT's bundled three_tank, electric_motor and induction_motor, and the chain-like
 ``fdi.testing.synthetic.chain_model(130, r)`` for redundancy r = 8, 10, ..., 20. FDT runs in a
-subprocess with a timeout (on this 2-core box it took 85 s at r = 18 and 596 s at r = 20);
+subprocess with a timeout (the issue measured 85 s at r = 18 and 596 s at r = 20 on this
+2-core box; our README run, under load, 183 s and 1,202 s);
 ``--quick`` skips FDT above r = 16 and shortens the UAV budgets. Each row checks that both
 families are identical and prints both times and their ratio. Ours is the median of three
 runs of ``list(mso_sets(model))`` (the default, decomposed search).
