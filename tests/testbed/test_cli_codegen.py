@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -25,6 +26,24 @@ def test_uav_bank_exports_and_compiles(tmp_path, capsys) -> None:
         capture_output=True, text=True,
     )  # fmt: skip
     assert proc.returncode == 0, proc.stderr
+    src = (tmp_path / "residual_bank.c").read_text(encoding="utf-8")
+    assert set(re.findall(r'#include [<"]([^>"]+)[>"]', src)) == {"residual_bank.h", "math.h", "string.h"}
+    assert not re.search(r"\b(malloc|calloc|realloc|free|printf|fprintf|fopen|exit)\s*\(", src)
+    # file-scope data are constant tables only: nothing global is written
+    data = re.findall(r"^[A-Za-z][^\n(=]*\[[^\]\n]*\] =", src, flags=re.M)
+    assert data and all("const" in d for d in data), data
+    # and it links into a program (every declared function is defined)
+    (tmp_path / "main.c").write_text(
+        '#include "residual_bank.h"\nint main(void) { return bank_size() > 0 && bank_nstates() == RB_NSTATES ? 0 : 1; }\n',
+        encoding="utf-8",
+    )
+    exe = tmp_path / "main"
+    link = subprocess.run(
+        [CC, "-std=c99", "-o", str(exe), str(tmp_path / "main.c"), str(tmp_path / "rb.o"), "-lm"],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert link.returncode == 0, link.stderr
+    assert subprocess.run([str(exe)]).returncode == 0
 
 
 def test_missing_bank_file_is_exit_2(tmp_path, capsys) -> None:

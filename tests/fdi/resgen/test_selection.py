@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from collections import Counter
 from pathlib import Path
 
 import numpy as np
@@ -134,4 +135,32 @@ def test_shipped_uav_bank_is_valid_on_the_current_model() -> None:
     prop = [g for g in gens if g.residual == "s22" and g.dynamic == ("n_p",) and paper_core <= set(g.mso)]
     assert prop, "the Sec. V-C propeller residual is in the bank"
     assert prop[0].klass == "triangular"
+
+
+def test_shipped_uav_bank_is_what_the_readme_says() -> None:
+    """The figures the README gives for the shipped bank, recomputed from its generators."""
+    model = load_model(ROOT / "fdi" / "models" / "fixed_wing_uav.yaml")
+    names, gens = load_bank_spec(ROOT / "fdi" / "models" / "fixed_wing_uav.bank.json", model)
+    assert len(gens) == 43
+    assert Counter(g.klass for g in gens) == {"triangular": 42, "algebraic-loop": 1}
+    assert all(g.structural_index in (0, 1) for g in gens)  # Sigma-method index (0: an ODE)
+    achieved = fault_signature_matrix(model, [g.mso for g in gens]).isolability()
+    assert achieved.n_isolable_pairs == 2946
+    assert isolability(model, causality="int").n_isolable_pairs == 3192
+    prop = gens[names.index("r_s22_18")]
+    assert set(prop.mso) == {
+        *("c91", "c92", "c94", "c95", "c96", "c99", "c100", "c101", "c109", "c111", "c112", "c113"),
+        *("s15", "s17", "s20", "s21", "s22", "d_n_p"),
+    }
+    assert (prop.residual, prop.dynamic, prop.klass, prop.semi_explicit) == (
+        "s22",
+        ("n_p",),
+        "triangular",
+        True,
+    )
+    assert prop.structural_index == 1
+    from fdi.numeric import ResidualBank
+
+    program = ResidualBank(model, gens, names=names, backend="python").program
+    assert (program.shared_steps, program.total_free_steps) == (1722, 1926)  # shared between generators
     assert structure_hash(model)
