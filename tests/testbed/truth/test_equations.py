@@ -65,9 +65,10 @@ def test_propeller_and_motor_equations_hold(equation_log, params) -> None:
     print(f"\nequation errors (relative RMS), fault-free; ESC conducting {on.mean():.0%} of the time")
     for name, e in errors.items():
         print(f"  {name:40s} {e:.2e}")
-    exact = [k for k in errors if k.startswith(("c91", "c79", "c94", "c99", "c100", "c97"))]
+    exact = [k for k in errors if k.startswith(("c91", "c94", "c99", "c100", "c97"))]
     for name in exact:
-        assert errors[name] < 1e-8, name  # the truth motor is the paper's 4-constant model
+        assert errors[name] < 1e-13, name  # the truth motor is the paper's 4-constant model
+    assert errors["c79 thrust = C_t rho n^2 D^4"] < 1e-8  # JSBSim's thrust path (6e-9)
     assert errors["c92 J_a = V_a/(n_p D)"] < 5e-3  # JSBSim uses the axial airspeed
     assert errors["c93 C_t = CT(J_a)"] < 0.02  # + table interpolation
     assert errors["c95 C_p = CP(J_a)"] < 0.02

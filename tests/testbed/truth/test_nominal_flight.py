@@ -14,8 +14,12 @@ settled the aircraft on the initial references).
 
 from __future__ import annotations
 
-import numpy as np
+from dataclasses import replace
 
+import numpy as np
+from truth_flights import fly
+
+from testbed.truth.config import Turbulence
 from testbed.truth.tracking import settled_mask, tracking_stats
 
 
@@ -35,10 +39,10 @@ def test_moderate_turbulence_tracking(nominal_log) -> None:
     print(s)
     assert not log.diverged
     assert log.time[-1] == 300.0
-    assert s.airspeed.rms <= 1.0
-    assert s.airspeed.within >= 0.90
-    assert s.altitude.rms <= 5.0
-    assert s.altitude.within >= 0.80
+    assert s.airspeed.rms <= 0.7  # 0.63 (README)
+    assert s.airspeed.within >= 0.95  # 0.969
+    assert s.altitude.rms <= 3.5  # 3.12
+    assert s.altitude.within >= 0.88  # 0.904
     assert s.course.within >= 0.95
     # it is turbulent: the air-mass velocity varies by metres per second
     assert np.std(log["wind_d"]) > 1.0
@@ -72,3 +76,27 @@ def test_cruise_operating_point_is_plausible(calm_log) -> None:
     assert 0.35 < d < 0.65
     assert 0.5 < log["soc"][0] <= 0.9
     assert log["soc"][-1] < log["soc"][0]  # the battery discharges
+
+
+def test_tracking_over_five_seeds(cruise_config) -> None:
+    """The README's five-seed figures (printed): light turbulence holds the bands almost always;
+    in moderate turbulence the altitude band breaks on some seeds (the updraft limit above)."""
+    rows = {}
+    for level in ("light", "moderate"):
+        for seed in range(1, 6):
+            log = fly(replace(cruise_config, turbulence=Turbulence(level)), seed=seed)
+            assert not log.diverged
+            rows[level, seed] = tracking_stats(log)
+    for (level, seed), s in rows.items():
+        print(
+            f"{level:8s} seed {seed}: airspeed max {s.airspeed.max:.2f} m/s, rms {s.airspeed.rms:.2f}, "
+            f"in band {s.airspeed.within:.3f}; altitude max {s.altitude.max:.1f} m, rms {s.altitude.rms:.2f}, "
+            f"in band {s.altitude.within:.3f}"
+        )
+    light = [s for (lv, _), s in rows.items() if lv == "light"]
+    moderate = [s for (lv, _), s in rows.items() if lv == "moderate"]
+    assert max(s.airspeed.max for s in light) <= 2.0
+    assert max(s.altitude.max for s in light) <= 10.0
+    assert min(s.altitude.within for s in light) >= 0.9
+    assert max(s.airspeed.rms for s in moderate) <= 1.0
+    assert min(s.airspeed.within for s in moderate) >= 0.85

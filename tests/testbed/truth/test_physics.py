@@ -28,7 +28,7 @@ def test_steady_cruise_power_and_force_balance(healthy_segment, params) -> None:
         f"steady cruise: P_elec {p_elec.mean():.2f} W, P_prop/eta {np.mean(p_prop / eta):.2f} W, "
         f"eta_m {eta.mean():.3f}, max rel err {err_p.max():.2e}"
     )
-    assert err_p.max() < 1e-3
+    assert err_p.max() < 1e-4  # measured 2.6e-5 (README)
     # thrust balances drag along the flight path (level, unaccelerated)
     thrust_along = T["thrust"][w] * np.cos(T["alpha"][w]) * np.cos(T["beta"][w])
     drag, weight_along = T["F_D"][w], T["m"][w] * 9.80665 * np.sin(T["gamma"][w])
@@ -36,7 +36,7 @@ def test_steady_cruise_power_and_force_balance(healthy_segment, params) -> None:
     print(
         f"steady cruise: thrust {T['thrust'][w].mean():.3f} N, drag {drag.mean():.3f} N, max rel err {err_f.max():.2e}"
     )
-    assert err_f.max() < 0.02
+    assert err_f.max() < 2e-4  # measured 3.4e-5 (README)
     # and lift balances weight
     assert np.allclose(T["F_L"][w], T["m"][w] * 9.80665, rtol=0.01)
 
