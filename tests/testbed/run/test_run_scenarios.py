@@ -58,6 +58,11 @@ def test_the_papers_experiment(runs: dict[str, tuple[Path, dict]]) -> None:
     cands = set(s["isolation"]["candidates"])
     assert cands & {"c93", "c95"}
     assert not any(c.startswith("s") for c in cands), cands
+    # the README's figures for seed 7: r_s22_18 fires at 32.04 s, isolation confirmed at 32.67 s
+    assert prop == "r_s22_18"
+    assert r["peak_ratio_before_onset"] < 0.75
+    assert 32.0 <= s["detection_time_s"] <= 32.5
+    assert s["isolation"]["rule"] == "confirmed" and s["isolation"]["components"] == ["propeller"]
     for f in ("summary.json", "timeseries.parquet", "residuals.png", "timings.json"):
         assert (folder / f).is_file()
     for key in (
@@ -85,7 +90,7 @@ def test_every_fault_scenario_is_detected_and_isolated(name: str, runs: dict[str
     assert FAULTY[name] in s["isolation"]["hypotheses"]
     assert s["verdict"]["pass"], s["verdict"]
     injected = set(s["faults"][0]["equations"])
-    assert injected <= set(s["isolation"]["candidates"]) or name == "motor_winding"
+    assert injected <= set(s["isolation"]["candidates"])
     # the alarm came from residuals structurally sensitive to the injected fault
     first = min(
         (r for r in s["residuals"] if r["first_alarm_s"] is not None), key=lambda r: r["first_alarm_s"]

@@ -144,6 +144,7 @@ def test_bad_scenarios_exit_2_without_traceback(case: str, tmp_path: Path) -> No
     assert out.returncode == 2, out.stderr
     assert "Traceback" not in out.stderr
     assert BAD[case][1] in out.stderr
+    assert len(out.stderr.strip().splitlines()) == 1, out.stderr  # one clear line
 
 
 def test_missing_scenario_file_exits_2(tmp_path: Path) -> None:
