@@ -82,7 +82,8 @@ def test_generator_that_needs_the_singular_edge_has_no_valid_matching_once_it_is
     assert residual_generator(well_conditioned(flat), mso, "e1").valid
 
 
-def test_the_singular_generator_amplifies_position_noise_by_one_over_sin(flat) -> None:
+@pytest.mark.parametrize("backend", ["python", "c"])
+def test_the_singular_generator_amplifies_position_noise_by_one_over_sin(flat, backend) -> None:
     """Why it matters: 100 m north of home, 1 cm of position noise is ~640 m of altitude."""
     from fdi.numeric import ResidualBank
 
@@ -98,7 +99,12 @@ def test_the_singular_generator_amplifies_position_noise_by_one_over_sin(flat) -
         "lat_m": np.full(n, lat0 + math.asin(pn / (R + z))),
         "h_m": np.full(n, z),
     }
-    bank = ResidualBank(flat, [singular, sound], names=["singular", "sound"], backend="python")
+    if backend == "c":
+        from fdi.numeric.cback import compiler_available
+
+        if not compiler_available():
+            pytest.skip("no C compiler")
+    bank = ResidualBank(flat, [singular, sound], names=["singular", "sound"], backend=backend)
     res = bank.run(t, signals).residuals
     assert np.std(res["singular"]) == pytest.approx(0.01 * (R + z) / pn, rel=0.1)  # ~640 m
     assert np.std(res["sound"]) == pytest.approx(0.01, rel=0.1)  # the noise itself
@@ -176,3 +182,18 @@ def test_analyze_lists_which_generators_need_a_singular_edge(tmp_path) -> None:
     mso = ("e1", "e2", "e3", "e4")
     assert gens[(mso, "e3")]["singular_edges"] == ["e1->z"]  # only closes through z from e1
     assert gens[(mso, "e1")]["singular_edges"] == []
+
+
+@pytest.mark.parametrize("which", ["all", "selected"])
+def test_analyze_text_report_marks_singular_generators(tmp_path, capsys, which) -> None:
+    from testbed.cli import main
+
+    path = tmp_path / "flat_earth.yaml"
+    path.write_text(FLAT_EARTH)
+    assert main(["analyze", str(path), "--residual-generators", which]) == 0
+    out = capsys.readouterr().out
+    if which == "all":
+        assert "SINGULAR: e1->z" in out  # the e3 generator closes only through z from e1
+    else:
+        assert "SINGULAR" not in out  # the selection runs on the well-conditioned var_s
+    assert "residual generators" in out.lower()
