@@ -64,7 +64,15 @@ def test_shipped_campaign_at_reduced_count(reference: CampaignResult) -> None:
     )
     assert 0.0 <= roc["auc"] <= 1.0
     folder = reference.folder
-    for name in ("rows.parquet", "summary.json", "report.md", "roc.png", "delay_ecdf.png", "confusion.png"):
+    for name in (
+        "rows.parquet",
+        "summary.json",
+        "report.md",
+        "roc.png",
+        "delay_ecdf.png",
+        "confusion.png",
+        "detection_vs_magnitude.png",
+    ):
         assert (folder / name).is_file(), name
     cal = json.loads((folder / "calibration.json").read_text())
     assert [u["unit"]["index"] for u in cal["units"]] == [0, 1]
