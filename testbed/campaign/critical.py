@@ -60,12 +60,45 @@ def kth_largest_windows(u: np.ndarray, k: int, n: int) -> np.ndarray:
     return np.partition(w, n - k, axis=1)[:, n - k]
 
 
+def max_kth_largest(u: np.ndarray, k: int, n: int, mask: np.ndarray) -> float:
+    """``kth_largest_windows(u, k, n)[mask].max()`` without forming the windows.
+
+    The answer is one of the values of ``u`` (or 0): the largest ``v`` such that a window
+    ending inside ``mask`` holds at least ``k`` samples ``>= v``. That is monotone in ``v``,
+    so a bisection over the sorted values, each step one cumulative count, finds it:
+    O(N log N) instead of O(N n).
+
+    Examples
+    --------
+    >>> u = np.array([0.0, 2.0, 3.0, 1.0])
+    >>> max_kth_largest(u, 2, 3, np.ones(4, bool)), max_kth_largest(u, 2, 3, np.array([1, 1, 0, 0], bool))
+    (2.0, 0.0)
+    """
+    if not mask.any():
+        return 0.0
+    x = np.asarray(u, dtype=float)
+    vals = np.unique(np.concatenate(([0.0], x[x > 0])))
+
+    def feasible(v: float) -> bool:
+        c = np.concatenate(([0], np.cumsum(x >= v)))
+        counts = c[1:] - c[np.maximum(np.arange(1, len(x) + 1) - n, 0)]
+        return bool((counts[mask] >= k).any()) if v > 0 else True
+
+    lo, hi = 0, len(vals) - 1  # vals[lo] is feasible (0 always is)
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if feasible(float(vals[mid])):
+            lo = mid
+        else:
+            hi = mid - 1
+    return float(vals[lo])
+
+
 def _persistence(
     u: np.ndarray, before: np.ndarray, after: np.ndarray | None, flt: Persistence
 ) -> tuple[float, float | None]:
-    c = kth_largest_windows(u, flt.k, flt.n)
-    pre = float(c[before].max()) if before.any() else 0.0
-    post = None if after is None else (float(c[after].max()) if after.any() else 0.0)
+    pre = max_kth_largest(u, flt.k, flt.n, before)
+    post = None if after is None else max_kth_largest(u, flt.k, flt.n, after)
     return pre, post
 
 

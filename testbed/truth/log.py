@@ -40,6 +40,9 @@ class Signals(Mapping[str, np.ndarray]):
         except KeyError:
             raise KeyError(f"no {self.group} signal '{name}'{did_you_mean(name, self._data)}") from None
 
+    def __contains__(self, name: object) -> bool:  # no KeyError (and no did-you-mean) per lookup
+        return name in self._data
+
     def __iter__(self) -> Iterator[str]:
         return iter(self._data)
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 
 from fdi.errors import SimulationError, did_you_mean
@@ -76,12 +77,24 @@ def _flatten(doc: YamlDoc) -> tuple[dict[str, float], dict[str, str]]:
 def load_parameters(path: str | Path | None = None) -> AircraftParameters:
     """Read a parameter file (default: the Skywalker-2013 one).
 
+    Parsed once per process and file version (path, size, modification time): every truth
+    flight and FDI setup reads it, and the line-tracking YAML parse costs ~60 ms.
+
     Raises
     ------
     SimulationError
         If the file is missing, malformed, holds a non-number, or repeats a leaf name.
     """
     p = Path(path) if path is not None else parameters_path()
+    try:
+        st = p.stat()
+    except OSError:
+        return _parse_parameters(p, -1, -1)  # the parse reports the missing file
+    return _parse_parameters(p.resolve(), st.st_size, st.st_mtime_ns)
+
+
+@lru_cache(maxsize=16)
+def _parse_parameters(p: Path, size: int, mtime_ns: int) -> AircraftParameters:
     doc = load_yaml(p, error=SimulationError)
     values, groups = _flatten(doc)
     return AircraftParameters(data=values, source=str(p), groups=groups)

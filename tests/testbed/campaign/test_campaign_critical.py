@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from testbed.campaign.critical import critical_multipliers, kth_largest_windows
+from testbed.campaign.critical import critical_multipliers, kth_largest_windows, max_kth_largest
 from testbed.run.detection import filtered_alarm
 from testbed.scenario import Cusum, Persistence
 
@@ -20,6 +20,20 @@ def test_kth_largest_of_trailing_windows(u: list[float], n: int, dk: int) -> Non
     for t in range(len(u)):
         window = sorted([0.0] * n + u[max(0, t - n + 1) : t + 1], reverse=True)
         assert got[t] == window[k - 1]
+
+
+@given(
+    st.lists(st.floats(0.0, 10.0), min_size=1, max_size=60),
+    st.integers(1, 8),
+    st.integers(0, 7),
+    st.integers(0, 2**32 - 1),
+)
+def test_bisection_equals_the_window_maximum(u: list[float], n: int, dk: int, seed: int) -> None:
+    k = max(1, n - dk)
+    x = np.array(u)
+    mask = np.random.default_rng(seed).random(len(u)) < 0.5
+    want = float(kth_largest_windows(x, k, n)[mask].max()) if mask.any() else 0.0
+    assert max_kth_largest(x, k, n, mask) == want
 
 
 def series(seed: int, n: int = 600) -> tuple[np.ndarray, np.ndarray, float]:
