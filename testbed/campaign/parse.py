@@ -11,6 +11,7 @@ Format::
     name: prop_blade_mc
     description: ...
     base: ../prop_blade.yaml           # a scenario file, relative to this file
+    thresholds: {lowpass: 1.0}         # optional: overrides of the base's fdi.thresholds
     root_seed: 20240617
     runs: {faulty: 150, fault_free: 50}
     calibration:
@@ -40,12 +41,14 @@ Format::
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from fdi.errors import ScenarioError, did_you_mean
 from fdi.yamlio import KeyPath, YamlDoc, check_mapping, expect_number, load_yaml, parse_yaml
-from testbed.scenario import load_scenario
+from testbed.scenario import Scenario, load_scenario
+from testbed.scenario.parse import THRESHOLD_KEYS, threshold_policy
 from testbed.truth import FAULT_KINDS, Profile, Turbulence, Wind
 from testbed.truth.config import TURBULENCE_LEVELS
 from testbed.truth.faults import PROFILE_SHAPES, FaultSpec, fault_class
@@ -71,6 +74,7 @@ CAMPAIGN_KEYS = (
     "name",
     "description",
     "base",
+    "thresholds",
     "root_seed",
     "runs",
     "calibration",
@@ -353,6 +357,18 @@ def _executor(doc: YamlDoc, value: Any, path: KeyPath) -> ExecutorConfig:
 # --------------------------------------------------------------------------- all
 
 
+def _threshold_overrides(doc: YamlDoc, value: Any, base: Scenario) -> Scenario:
+    """The base scenario with the keys given under ``thresholds`` replaced (same checks as a
+    scenario's ``fdi.thresholds``); the others keep the base's values."""
+    given = check_mapping(doc, value, ("thresholds",), allowed=THRESHOLD_KEYS, error=E)
+    try:
+        parsed = threshold_policy(doc, given, ("thresholds",))
+        policy = replace(base.fdi.thresholds, **{k: getattr(parsed, k) for k in given})
+    except ScenarioError as exc:
+        raise E(str(exc)) from None
+    return replace(base, fdi=replace(base.fdi, thresholds=policy))
+
+
 def parse_campaign(doc: YamlDoc, *, base_dir: Path | None = None) -> Campaign:
     """A validated :class:`Campaign` from a parsed YAML document (``base`` is resolved
     against ``base_dir``, default the document's folder)."""
@@ -378,6 +394,8 @@ def parse_campaign(doc: YamlDoc, *, base_dir: Path | None = None) -> Campaign:
         base = load_scenario(base_path)
     except ScenarioError as exc:
         raise doc.fail(E, ("base",), f"the base scenario is invalid: {exc}") from None
+    if "thresholds" in top:
+        base = _threshold_overrides(doc, top["thresholds"], base)
     root_seed = _int(doc, top["root_seed"], ("root_seed",), minimum=0, maximum=2**63 - 1)
     runs = check_mapping(doc, top.get("runs"), ("runs",), allowed=RUNS_KEYS, error=E)
     faulty = _int(doc, runs.get("faulty", 0), ("runs", "faulty"), minimum=0, maximum=99_999)

@@ -168,6 +168,7 @@ class FdiSetup:
                 settling=policy.settling,
                 baseline=policy.baseline,
                 angle=n in angles,
+                lowpass=policy.lowpass,
             )
             for n in self.names
         }

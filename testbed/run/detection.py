@@ -20,10 +20,12 @@ after the onset; the delay is detection time minus onset.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.signal import lfilter
 
 from testbed.scenario import Cusum, Persistence, TemporalFilter
 
@@ -69,12 +71,19 @@ def wrap(x: np.ndarray) -> np.ndarray:
 
 
 def condition(
-    r: np.ndarray, time: np.ndarray, *, settling: float, baseline: float, angle: bool = False
+    r: np.ndarray,
+    time: np.ndarray,
+    *,
+    settling: float,
+    baseline: float,
+    angle: bool = False,
+    lowpass: float = 0.0,
 ) -> np.ndarray:
     """Tare a residual: subtract its median over ``[settling, settling + baseline)``.
 
     ``angle`` residuals (differences of two angles) are wrapped to (-pi, pi] and tared by
-    their circular mean.
+    their circular mean. With ``lowpass`` > 0 the tared residual then passes
+    :func:`lowpass_filter`.
     """
     x = np.asarray(r, dtype=float)
     w = (time >= settling) & (time < settling + baseline) & np.isfinite(x)
@@ -82,10 +91,40 @@ def condition(
         x = wrap(x)
         if baseline > 0 and w.any():
             x = wrap(x - float(np.angle(np.mean(np.exp(1j * x[w])))))
-        return x
-    if baseline > 0 and w.any():
+    elif baseline > 0 and w.any():
         x = x - float(np.median(x[w]))
-    return x
+    return lowpass_filter(x, time, lowpass) if lowpass > 0 else x
+
+
+def lowpass_filter(x: np.ndarray, time: np.ndarray, tau: float) -> np.ndarray:
+    """Causal first-order low-pass, ``y_k = y_(k-1) + a (x_k - y_(k-1))``, ``a = h / (tau + h)``.
+
+    ``h`` is each sample's own step, so the filter runs sample by sample exactly as on board.
+    It starts at the first finite sample; a non-finite sample stays non-finite in the output
+    (flagged) and leaves the filter state unchanged.
+
+    Examples
+    --------
+    >>> lowpass_filter(np.array([0.0, 1.0, 1.0, np.nan, 1.0]), np.arange(5.0), 1.0).tolist()
+    [0.0, 0.5, 0.75, nan, 0.875]
+    """
+    x = np.asarray(x, dtype=float)
+    if len(x) == 0:
+        return x.copy()
+    h = np.diff(time, prepend=time[0] - (time[1] - time[0] if len(time) > 1 else 1.0))
+    a = h / (tau + h)
+    if np.isfinite(x).all() and np.all(np.abs(a - a[0]) <= 1e-12 * a[0]):
+        a0 = float(a[0])  # uniform grid: the same recursion as one IIR call
+        return lfilter([a0], [1.0, -(1.0 - a0)], x, zi=[(1.0 - a0) * x[0]])[0]
+    y = np.empty_like(x)
+    state = math.nan
+    for k, (xk, ak) in enumerate(zip(x.tolist(), a.tolist(), strict=True)):
+        if not math.isfinite(xk):
+            y[k] = math.nan
+            continue
+        state = xk if state != state else ak * xk + (1.0 - ak) * state
+        y[k] = state
+    return y
 
 
 def exceedance_ratio(r: np.ndarray, mean: float, std: float, threshold: float) -> np.ndarray:

@@ -85,6 +85,10 @@ class ThresholdPolicy:
     whose tared value drifts across the calibration flights by more than ``drift_limit``
     times their noise (open-loop integration of a biased model) are not used for detection.
     Detection starts at ``settling + baseline``.
+
+    ``lowpass`` [s], when positive, passes every tared residual through a causal first-order
+    low-pass filter of that time constant before calibration and detection (the same filter
+    an on-board implementation would run); 0 leaves the residuals unfiltered.
     """
 
     false_alarm_budget: float = 0.01
@@ -95,6 +99,7 @@ class ThresholdPolicy:
     baseline: float = 10.0
     drift_limit: float = 25.0
     filter: TemporalFilter = field(default_factory=Persistence)
+    lowpass: float = 0.0
 
     @property
     def live_from(self) -> float:
@@ -120,6 +125,8 @@ class ThresholdPolicy:
             raise ScenarioError(f"baseline must be >= 0, got {self.baseline!r}")
         if not (math.isfinite(self.drift_limit) and self.drift_limit > 0):
             raise ScenarioError(f"drift_limit must be > 0, got {self.drift_limit!r}")
+        if not (math.isfinite(self.lowpass) and 0 <= self.lowpass <= 60):
+            raise ScenarioError(f"lowpass must be within [0, 60] s, got {self.lowpass!r}")
 
 
 @dataclass(frozen=True)

@@ -43,6 +43,7 @@ THRESHOLD_KEYS = (
     "baseline",
     "drift_limit",
     "filter",
+    "lowpass",
 )
 FILTER_KEYS = {"persistence": ("kind", "k", "n"), "cusum": ("kind", "drift", "h")}
 INLINE_KEYS = ("mso", "residual", "name")
@@ -150,7 +151,8 @@ def _filter(doc: YamlDoc, value: Any, path: KeyPath) -> Persistence | Cusum:
     return _located(doc, path, lambda: Cusum(**kw))
 
 
-def _thresholds(doc: YamlDoc, value: Any, path: KeyPath) -> ThresholdPolicy:
+def threshold_policy(doc: YamlDoc, value: Any, path: KeyPath) -> ThresholdPolicy:
+    """A validated :class:`ThresholdPolicy` from a ``thresholds`` mapping (defaults for the rest)."""
     m = check_mapping(doc, value, path, allowed=THRESHOLD_KEYS, error=E)
     kw: dict[str, Any] = {}
     if "false_alarm_budget" in m:
@@ -172,6 +174,10 @@ def _thresholds(doc: YamlDoc, value: Any, path: KeyPath) -> ThresholdPolicy:
     if "drift_limit" in m:
         kw["drift_limit"] = expect_number(
             doc, m["drift_limit"], (*path, "drift_limit"), error=E, minimum=0.0, strict_min=True
+        )
+    if "lowpass" in m:
+        kw["lowpass"] = expect_number(
+            doc, m["lowpass"], (*path, "lowpass"), error=E, minimum=0.0, maximum=60.0
         )
     kw["filter"] = _filter(doc, m.get("filter"), (*path, "filter"))
     return _located(doc, path, lambda: ThresholdPolicy(**kw))
@@ -247,7 +253,7 @@ def parse_fdi(doc: YamlDoc, path: KeyPath = ("fdi",)) -> FdiConfig:
     if "integrator" in m:
         kw["integrator"] = _choice(doc, m["integrator"], (*path, "integrator"), INTEGRATORS, "integrator")
     kw["bank"] = _bank(doc, m.get("bank"), (*path, "bank"))
-    kw["thresholds"] = _thresholds(doc, m.get("thresholds"), (*path, "thresholds"))
+    kw["thresholds"] = threshold_policy(doc, m.get("thresholds"), (*path, "thresholds"))
     kw["binding"] = _binding(doc, m.get("binding"), (*path, "binding"))
     return _located(doc, path, lambda: FdiConfig(**kw))
 

@@ -180,6 +180,11 @@ def scenario_schema() -> dict[str, Any]:
                 description="drift across calibration flights / noise above which a residual is not used",
             ),
             "filter": {"oneOf": [{"enum": list(FILTER_KINDS)}, persistence, cusum]},
+            "lowpass": _num(
+                0,
+                60,
+                description="[s] time constant of a causal first-order low-pass on every residual (0: off)",
+            ),
         }
     )
     assert set(thresholds["properties"]) == set(THRESHOLD_KEYS)

@@ -209,3 +209,35 @@ def test_bins() -> None:
     assert c.faults[0].magnitude_bins() == ((0.1, 0.1), (0.3, 0.3))
     assert dispersion_bins(Uniform(0.0, 0.4), [0.0, 0.25, 0.4]) == ((0.0, 0.25), (0.25, 0.4))
     assert "strictly increasing" in error(MINIMAL.replace("    onset:", "    bins: [0.3, 0.1]\n    onset:"))
+
+
+def test_threshold_overrides_replace_only_the_given_keys() -> None:
+    c = parse(MINIMAL.replace("root_seed: 5\n", "root_seed: 5\nthresholds: {lowpass: 1.0, margin: 2.0}\n"))
+    base = parse(MINIMAL).base.fdi.thresholds
+    got = c.base.fdi.thresholds
+    assert (got.lowpass, got.margin) == (1.0, 2.0)
+    assert replace(got, lowpass=base.lowpass, margin=base.margin) == base  # the rest is the base's
+    assert c.fingerprint() != parse(MINIMAL).fingerprint()  # stored rows are not reused
+
+
+def test_threshold_override_errors_are_located() -> None:
+    msg = error(MINIMAL.replace("root_seed: 5\n", "root_seed: 5\nthresholds: {lowpas: 1.0}\n"))
+    assert msg.startswith("c.yaml:4: thresholds.lowpas: unknown key") and "did you mean 'lowpass'" in msg
+    msg = error(MINIMAL.replace("root_seed: 5\n", "root_seed: 5\nthresholds: {lowpass: 100}\n"))
+    assert "thresholds.lowpass" in msg and "60" in msg
+    # an override that moves the tare window past an onset is caught like a base scenario's
+    msg = error(MINIMAL.replace("root_seed: 5\n", "root_seed: 5\nthresholds: {baseline: 20.0}\n"))
+    assert "faults[0].onset" in msg and "tare windows (25 s)" in msg
+
+
+def test_shipped_lowpass_campaign_differs_only_in_the_filter() -> None:
+    a = load_campaign(SHIPPED)
+    b = load_campaign(SHIPPED.with_name("prop_blade_mc_lowpass.yaml"))
+    assert b.base.fdi.thresholds.lowpass == 1.0 and a.base.fdi.thresholds.lowpass == 0.0
+    assert replace(b.base.fdi.thresholds, lowpass=0.0) == a.base.fdi.thresholds
+    assert (b.root_seed, b.faults, b.dispersions, b.fdi_units) == (
+        a.root_seed,
+        a.faults,
+        a.dispersions,
+        a.fdi_units,
+    )

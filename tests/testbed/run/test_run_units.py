@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from testbed.run.calibration import thresholds
-from testbed.run.detection import condition, cusum, detect, persistence
+from testbed.run.detection import condition, cusum, detect, lowpass_filter, persistence
 from testbed.run.isolation import Hypothesis, candidates, isolate, isolation_verdict, signatures
 from testbed.scenario import Cusum, Persistence, ThresholdPolicy
 
@@ -108,3 +108,36 @@ def test_isolation_time_is_when_the_candidates_settle() -> None:
     v = isolation_verdict(iso, ["propeller"], HYPS, SENS)
     assert v["correct"]
     assert not isolation_verdict(iso, ["sensor:Pt_m"], HYPS, SENS)["correct"]
+
+
+def test_lowpass_is_the_sample_by_sample_recursion() -> None:
+    """Batch filtering (one IIR call on a uniform grid) equals the on-board recursion."""
+    rng = np.random.default_rng(4)
+    t = np.arange(2000) * 0.01
+    x = rng.normal(size=2000)
+    tau = 0.7
+    a = 0.01 / (tau + 0.01)
+    y, want = lowpass_filter(x, t, tau), np.empty(2000)
+    want[0] = x[0]
+    for k in range(1, 2000):
+        want[k] = a * x[k] + (1 - a) * want[k - 1]
+    np.testing.assert_allclose(y, want, rtol=0, atol=1e-12)
+    # a non-uniform grid uses each sample's own step; a step input reaches 1 - e^-1 after tau
+    tn = np.cumsum(rng.uniform(0.005, 0.015, 4000))
+    yn = lowpass_filter(np.r_[0.0, np.ones(3999)], tn, 1.0)
+    assert abs(np.interp(tn[0] + 1.0, tn, yn) - (1 - np.exp(-1))) < 0.01
+    # gaps stay gaps and do not disturb the state
+    xg = x.copy()
+    xg[100:110] = np.nan
+    yg = lowpass_filter(xg, t, tau)
+    assert np.isnan(yg[100:110]).all() and np.array_equal(np.isnan(yg), np.isnan(xg))
+    np.testing.assert_allclose(yg[:100], y[:100], rtol=0, atol=1e-12)
+
+
+def test_condition_applies_the_lowpass_after_the_tare() -> None:
+    t = np.arange(3000) * 0.01
+    r = 2.0 + np.sin(t) + np.random.default_rng(1).normal(0, 0.3, 3000)
+    tared = condition(r, t, settling=5.0, baseline=10.0)
+    both = condition(r, t, settling=5.0, baseline=10.0, lowpass=1.0)
+    np.testing.assert_allclose(both, lowpass_filter(tared, t, 1.0), rtol=0, atol=1e-12)
+    assert np.std(both[t > 15]) < np.std(tared[t > 15])  # the noise is filtered

@@ -77,6 +77,9 @@ def test_calibration_key_ignores_faults_but_not_the_seed() -> None:
     assert a.calibration_key("m") == b.calibration_key("m")
     assert a.calibration_key("m") != c.calibration_key("m")
     assert a.calibration_key("m") != a.calibration_key("other model")
+    d = scenario_from_text(GOOD.replace("calibration_flights: 2,", "calibration_flights: 2, lowpass: 1.0,"))
+    assert d.fdi.thresholds.lowpass == 1.0 and a.fdi.thresholds.lowpass == 0.0
+    assert a.calibration_key("m") != d.calibration_key("m")  # filtered residuals, other thresholds
 
 
 BAD = {
@@ -102,6 +105,10 @@ BAD = {
         "fdi.parameter_error: must be < 1",
     ),
     "unknown filter": (GOOD.replace("kind: cusum", "kind: cusun"), "did you mean 'cusum'?"),
+    "negative low-pass": (
+        GOOD.replace("calibration_flights: 2,", "calibration_flights: 2, lowpass: -1.0,"),
+        "fdi.thresholds.lowpass: must be >= 0",
+    ),
     "binding to a missing channel": (
         GOOD + "  binding: {n_m: n_pp}\n",
         "which the flight log does not have (did you mean 'n_p'?)",
