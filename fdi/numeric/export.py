@@ -145,7 +145,10 @@ def export_c(bank: ResidualBank, directory: str | Path, *, name: str = "residual
    step did not converge (previous state kept). A flagged sample should not be trusted.
 
    Batch use: bank_run(b, n, t, U, p, R, F) with U row-major n x RB_NINPUTS and R, F
-   RB_NRESIDUALS x n (residual-major). It gives exactly the numbers of bank_step. */
+   RB_NRESIDUALS x n (residual-major). It gives exactly the numbers of bank_step.
+
+   The functions are named bank_* and the tables rb_*: link one exported bank per program
+   (export several generators as one bank instead). */
 #ifndef {guard}
 #define {guard}
 
