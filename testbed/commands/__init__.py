@@ -17,6 +17,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "testbed.commands.scenarios",
     "testbed.commands.campaign",
     "testbed.commands.report",
+    "testbed.commands.compare",
 )
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pandas as pd
@@ -29,3 +30,21 @@ def test_scheduler_local_matches_the_process_pool(tmp_path: Path) -> None:
     ra, rb = _rows(a), _rows(b)
     assert len(ra) == 3
     pd.testing.assert_frame_equal(ra, rb)
+    # and `testbed compare` puts the two side by side: identical rows, identical columns
+    md = tmp_path / "cmp.md"
+    assert main(["compare", str(a), str(b), "--out", str(md)]) == 0
+    table = md.read_text()
+    lines = [ln for ln in table.splitlines() if ln.startswith("| ") and not ln.startswith("| **")]
+    assert "prop_blade_mc (" in lines[0] and str(a) in lines[0] and str(b) in lines[0]
+    body = [ln.split(" | ") for ln in lines[1:]]
+    assert body and all(cols[1] == cols[2].rstrip(" |") for cols in body)
+    summary = json.loads((a / "summary.json").read_text())
+    fam = summary["detection"][0]
+    want = f"{fam['k']}/{fam['n']}: {fam['p']:.2f}"
+    assert any(ln.startswith("| P_D, all magnitudes | " + want) for ln in lines)
+
+
+def test_compare_needs_campaign_folders(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["compare", str(tmp_path), str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert "no summary.json" in err and "testbed report" in err and "Traceback" not in err

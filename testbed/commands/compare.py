@@ -1,0 +1,36 @@
+"""``testbed compare CAMPAIGN_DIR CAMPAIGN_DIR [...]``: campaigns side by side, as Markdown."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "compare",
+        help="compare campaigns side by side (P_D, delay, ROC AUC, false alarms, isolation)",
+        description="Read each campaign folder's summary.json and print one Markdown table with a "
+        "column per campaign: detection probability per fault family and magnitude bin, delays, ROC "
+        "AUC, false alarms per flight hour and isolation, with their confidence intervals.",
+    )
+    p.add_argument("folders", nargs="+", type=Path, help="campaign folders (results/<campaign>/)")
+    p.add_argument("--out", type=Path, default=None, metavar="FILE", help="also write the table to FILE")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    from testbed.campaign.compare import compare_summaries, load_summary
+
+    summaries = [load_summary(f) for f in args.folders]
+    names = [str(s.get("campaign") or f.name) for s, f in zip(summaries, args.folders, strict=True)]
+    if len(set(names)) != len(names):  # the same campaign in two folders: tell them apart
+        names = [f"{n} ({f})" for n, f in zip(names, args.folders, strict=True)]
+    table = compare_summaries(summaries, names)
+    print(table)
+    if args.out is not None:
+        tmp = args.out.with_name(f".{args.out.name}.tmp{os.getpid()}")
+        tmp.write_text(table + "\n", encoding="utf-8")
+        os.replace(tmp, args.out)
+    return 0
