@@ -43,6 +43,26 @@ class CExport:
         )
 
 
+def check_c_identifier(name: str, error: type[Exception] = SolverError) -> None:
+    """Raise ``error`` unless ``name`` can name the exported files' guard and prefix."""
+    if not _IDENT.match(name):
+        raise error(f"export name {name!r} is not a C identifier")
+
+
+def write_files(directory: str | Path, files: dict[str, str]) -> list[Path]:
+    """Write each ``{file name: text}`` into ``directory`` atomically (created if missing)."""
+    d = Path(directory)
+    d.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for fname, text in files.items():
+        path = d / fname
+        tmp = d / f".{fname}.tmp{os.getpid()}"
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+        paths.append(path)
+    return paths
+
+
 def _c_string(s: str) -> str:
     return '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 
@@ -83,8 +103,7 @@ def export_c(bank: ResidualBank, directory: str | Path, *, name: str = "residual
     >>> out.inputs, out.residuals
     (('y1', 'y2'), ('r_e2_2',))
     """
-    if not _IDENT.match(name):
-        raise SolverError(f"export name {name!r} is not a C identifier")
+    check_c_identifier(name)
     program = bank.program
     source = CSource(program, bank.integrator).source()
     inputs = tuple(program.inputs)
@@ -174,13 +193,5 @@ extern const double rb_initial_state[RB_NSTATES];
 
 #endif
 """
-    d = Path(directory)
-    d.mkdir(parents=True, exist_ok=True)
-    paths = []
-    for fname, text in ((f"{name}.c", c_text), (f"{name}.h", h_text)):
-        path = d / fname
-        tmp = d / f".{fname}.tmp{os.getpid()}"
-        tmp.write_text(text, encoding="utf-8")
-        os.replace(tmp, path)
-        paths.append(path)
+    paths = write_files(directory, {f"{name}.c": c_text, f"{name}.h": h_text})
     return CExport(paths[0], paths[1], inputs, params, residuals, states, bank.integrator)

@@ -3,6 +3,11 @@
 Writes ``<name>.c`` and ``<name>.h`` (see :func:`fdi.numeric.export.export_c`): the same code
 the C backend runs, needing only libm, with the input, parameter, residual and state tables.
 The bank file defaults to the model's sibling ``<model>.bank.json`` (written by ``testbed bank``).
+
+``testbed codegen --scenario SCENARIO --out DIR`` exports a scenario's FDI unit instead: its
+bank with the unit's perturbed parameters and integrator, plus the calibrated detector
+(``residual_detector.c``/``.h``, :mod:`testbed.run.export`); the calibration is the pipeline's
+(cached under ``--results``).
 """
 
 from __future__ import annotations
@@ -19,7 +24,16 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="export a residual bank as standalone C (streaming step function, libm only)",
         description="Export a model's residual bank as a self-contained C source and header.",
     )
-    p.add_argument("model", type=Path, help="native model file")
+    p.add_argument("model", type=Path, nargs="?", help="native model file (or --scenario)")
+    p.add_argument(
+        "--scenario",
+        type=Path,
+        default=None,
+        help="export this scenario's FDI unit: its bank and its calibrated detector",
+    )
+    p.add_argument(
+        "--results", type=Path, default=Path("results"), help="calibration cache root (--scenario)"
+    )
     p.add_argument("--bank", type=Path, default=None, help="bank file (default: MODEL's .bank.json)")
     p.add_argument("--out", required=True, type=Path, help="directory to write the files into")
     p.add_argument(
@@ -41,6 +55,10 @@ def run(args: argparse.Namespace) -> int:
     from fdi.numeric.export import export_c
     from fdi.resgen.bankspec import load_bank_spec
 
+    if args.scenario is not None:
+        return _scenario(args)
+    if args.model is None:
+        raise ModelError("codegen needs a MODEL file or --scenario SCENARIO")
     model = load_model(args.model)
     bank_path = args.bank or default_bank(args.model)
     if args.bank is None and not bank_path.exists():
@@ -51,4 +69,31 @@ def run(args: argparse.Namespace) -> int:
     bank = ResidualBank(model, gens, names=names, integrator=args.integrator, backend="python")
     out = export_c(bank, args.out, name=args.name)
     print(f"codegen: {out.summary()}")
+    return 0
+
+
+def _scenario(args: argparse.Namespace) -> int:
+    from fdi.errors import ScenarioError
+    from fdi.numeric.export import export_c
+    from testbed.run.bank import build_fdi, seed_streams
+    from testbed.run.export import export_detector
+    from testbed.run.pipeline import calibration_for
+    from testbed.scenario import load_scenario
+
+    if args.model is not None:
+        raise ScenarioError("give either MODEL or --scenario, not both (the scenario names its model)")
+    scenario = load_scenario(args.scenario)
+    policy = scenario.fdi.thresholds
+    streams = seed_streams(scenario.seed, policy.calibration_flights)
+    fdi = build_fdi(scenario, seed=streams["parameters"])
+    cal = calibration_for(scenario, fdi, streams["calibration"], args.results, lambda m: print(f"  {m}"))
+    bank = export_c(fdi.bank, args.out, name=args.name)
+    det = export_detector(
+        tuple(fdi.names), fdi.angle_residuals, cal, policy, scenario.truth.log_rate, args.out
+    )
+    print(f"codegen: {bank.summary()}")
+    print(
+        f"codegen: {det.source} and {det.header}: calibrated detector of {len(det.residuals)} residuals "
+        f"(buffer {det.buffer_samples} samples before detection starts at {policy.live_from:g} s)"
+    )
     return 0

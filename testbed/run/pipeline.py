@@ -131,7 +131,7 @@ def observed_signs(
     return out
 
 
-def _calibration(
+def calibration_for(
     scenario: Scenario, fdi: FdiSetup, seeds: tuple[int, ...], results: Path, progress: Progress | None
 ) -> Calibration:
     key = scenario.calibration_key(fdi.model_hash, fdi.bank_hash(), code_version())
@@ -202,7 +202,7 @@ def run_scenario(
         progress(
             f"FDI: {len(fdi.names)} residual generators ({fdi.source}), {fdi.bank.backend} backend, {t1 - t0:.1f} s"
         )
-    cal = _calibration(scenario, fdi, streams["calibration"], results, progress)
+    cal = calibration_for(scenario, fdi, streams["calibration"], results, progress)
     t2 = time.perf_counter()
     hyps = hypotheses(fdi.model)
     result = RunResult(scenario=scenario, seeds=streams, fdi=fdi, calibration=cal, log=None, hypotheses=hyps)

@@ -28,6 +28,7 @@ from fdi.numeric.ir import Assign, LoopSolve, build_plan  # noqa: E402
 from fdi.numeric.pyback import INTEGRATORS  # noqa: E402
 from fdi.numeric.solvers import newton_solve  # noqa: E402
 from fdi.resgen.bankspec import load_bank_spec  # noqa: E402
+from fdi.testing.cdriver import driver_source  # noqa: E402
 
 
 def flight(duration: float, seed: int = 1) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -102,19 +103,8 @@ class NaiveGenerator:
         return self.res(*[env[a] for a in self.res_args])
 
 
-TIMING_DRIVER = r"""
-#define _POSIX_C_SOURCE 199309L
-#include <stdio.h>
-#include <stdlib.h>
-#include <time.h>
-#include "residual_bank.h"
-int main(int argc, char **argv) {
-  FILE *f = fopen(argv[1], "rb");
-  int n;
-  if (!f || fread(&n, sizeof n, 1, f) != 1) return 1;
-  double *t = malloc(sizeof(double) * n), *U = malloc(sizeof(double) * (size_t)n * RB_NINPUTS);
-  if (fread(t, sizeof(double), n, f) != (size_t)n) return 1;
-  if (fread(U, sizeof(double), (size_t)n * RB_NINPUTS, f) != (size_t)n * RB_NINPUTS) return 1;
+TIMING_DRIVER = driver_source(
+    r"""
   Bank *b = malloc(bank_size());
   double r[RB_NRESIDUALS], acc = 0.0, us[5];
   unsigned char fl[RB_NRESIDUALS];
@@ -133,21 +123,20 @@ int main(int argc, char **argv) {
     for (int j = i + 1; j < 5; j++)
       if (us[j] < us[i]) { double x = us[i]; us[i] = us[j]; us[j] = x; }
   printf("%.6f %g\n", us[2], acc);
-  return 0;
-}
-"""
+  return 0;""",
+    prelude="#define _POSIX_C_SOURCE 199309L\n#include <time.h>\n",
+)
 
 
 def native_stream_us(model, gens, names, t, sig, integrator: str) -> float | None:
     """Per-sample cost of the exported C (``testbed codegen``) in a plain C loop, no Python."""
-    import shutil
     import subprocess
     import tempfile
 
     from fdi.numeric.export import export_c
+    from fdi.testing.cdriver import build, compiler, write_log
 
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
+    if compiler() is None:
         return None
     bank = ResidualBank(model, gens, names=names, integrator=integrator, backend="python")
     with tempfile.TemporaryDirectory() as tmp:
@@ -155,13 +144,12 @@ def native_stream_us(model, gens, names, t, sig, integrator: str) -> float | Non
         export_c(bank, d)
         (d / "drv.c").write_text(TIMING_DRIVER, encoding="utf-8")
         exe = d / "drv"
-        subprocess.run(
-            [cc, "-O2", "-fno-math-errno", "-fno-trapping-math", "-o", str(exe), str(d / "drv.c"),
-             str(d / "residual_bank.c"), "-lm"],
-            check=True,
-        )  # fmt: skip
-        u = np.ascontiguousarray(np.array([sig[k] for k in bank.program.inputs]).T, dtype="<f8")
-        (d / "in.bin").write_bytes(np.int32(len(t)).tobytes() + t.astype("<f8").tobytes() + u.tobytes())
+        proc = build(
+            exe, [d / "drv.c", d / "residual_bank.c"], flags=["-fno-math-errno", "-fno-trapping-math"]
+        )
+        if proc.returncode != 0:
+            raise RuntimeError(proc.stderr)
+        write_log(d / "in.bin", t, np.array([sig[k] for k in bank.program.inputs]).T)
         out = subprocess.run([str(exe), str(d / "in.bin")], check=True, capture_output=True, text=True)
         return float(out.stdout.split()[0])
 

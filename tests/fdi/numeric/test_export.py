@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 from pathlib import Path
 
@@ -14,26 +13,14 @@ from fdi.mso import mso_sets
 from fdi.numeric import ResidualBank
 from fdi.numeric.export import export_c
 from fdi.resgen import residual_generators
+from fdi.testing.cdriver import build, compiler, driver_source, write_log
 
 from . import simulate
 
-CC = shutil.which("cc") or shutil.which("gcc")
-pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
+pytestmark = pytest.mark.skipif(compiler() is None, reason="no C compiler")
 
-DRIVER = r"""
-#include <stdio.h>
-#include <stdlib.h>
-#include "residual_bank.h"
-/* reads n, t[n], U[n][RB_NINPUTS]; writes per sample r[RB_NRESIDUALS] then flags */
-int main(int argc, char **argv) {
-  if (argc != 3) return 1;
-  FILE *f = fopen(argv[1], "rb");
-  int n;
-  if (!f || fread(&n, sizeof n, 1, f) != 1) return 1;
-  double *t = malloc(sizeof(double) * n), *U = malloc(sizeof(double) * (size_t)n * RB_NINPUTS);
-  if (fread(t, sizeof(double), n, f) != (size_t)n) return 1;
-  if (fread(U, sizeof(double), (size_t)n * RB_NINPUTS, f) != (size_t)n * RB_NINPUTS) return 1;
-  fclose(f);
+DRIVER = driver_source(
+    r"""
   Bank *b = malloc(bank_size());
   bank_init(b, rb_initial_state);
   double r[RB_NRESIDUALS];
@@ -46,20 +33,15 @@ int main(int argc, char **argv) {
   }
   fclose(o);
   for (int i = 0; i < RB_NINPUTS; i++) printf("%s\n", rb_input_names[i]);
-  return 0;
-}
-"""
+  return 0;"""
+)
 
 
 def _build(tmp: Path, bank: ResidualBank) -> Path:
     export_c(bank, tmp)
     (tmp / "driver.c").write_text(DRIVER, encoding="utf-8")
     exe = tmp / "driver"
-    proc = subprocess.run(
-        [CC, "-std=c99", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror", "-o", str(exe),
-         str(tmp / "driver.c"), str(tmp / "residual_bank.c"), "-lm"],
-        capture_output=True, text=True,
-    )  # fmt: skip
+    proc = build(exe, [tmp / "driver.c", tmp / "residual_bank.c"])
     assert proc.returncode == 0, proc.stderr
     return exe
 
@@ -76,11 +58,8 @@ def test_exported_c_gives_the_reference_numbers(request, tmp_path, name, integra
     ref = bank.run(t, sig)
     exe = _build(tmp_path, bank)
     n, ng = len(t), len(bank.names)
-    u = np.array([sig[k] for k in bank.program.inputs]).T
     data = tmp_path / "in.bin"
-    data.write_bytes(
-        np.int32(n).tobytes() + t.astype("<f8").tobytes() + np.ascontiguousarray(u, "<f8").tobytes()
-    )
+    write_log(data, t, np.array([sig[k] for k in bank.program.inputs]).T)
     proc = subprocess.run([str(exe), str(data), str(tmp_path / "out.bin")], capture_output=True, text=True)
     assert proc.returncode == 0
     assert proc.stdout.split() == list(bank.program.inputs)  # the table names the inputs in order
