@@ -69,3 +69,38 @@ def test_export_is_identical_across_processes(tmp_path) -> None:
         subprocess.run([sys.executable, "-c", code], check=True, env=env, capture_output=True)
         texts.append(((out / "residual_bank.c").read_bytes(), (out / "residual_bank.h").read_bytes()))
     assert texts[0] == texts[1]
+
+
+@pytest.mark.skipif(CC is None, reason="no C compiler")
+def test_scenario_export_writes_bank_and_detector(tmp_path, capsys) -> None:
+    out = tmp_path / "unit"
+    args = [
+        "codegen",
+        "--scenario",
+        "scenarios/prop_blade.yaml",
+        "--out",
+        str(out),
+        "--results",
+        str(tmp_path),
+    ]
+    assert main(args) == 0
+    text = capsys.readouterr().out
+    assert "calibrated detector of 43 residuals" in text and "buffer 1502 samples" in text
+    header = (out / "residual_detector.h").read_text()
+    assert "persistence 25 of 50" in header and "#define RD_NRESIDUALS 43" in header
+    # the unit's perturbed parameters, not the nominal ones, are the bank's defaults
+    assert "rb_parameter_values" in (out / "residual_bank.c").read_text()
+    proc = subprocess.run(
+        [CC, "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-c", "-o", str(out / "d.o"),
+         str(out / "residual_detector.c")],
+        capture_output=True, text=True,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_model_or_scenario_not_both(tmp_path, capsys) -> None:
+    assert main(["codegen", "--out", str(tmp_path)]) == 2
+    assert "needs a MODEL file or --scenario" in capsys.readouterr().err
+    both = ["codegen", "fdi/models/fixed_wing_uav.yaml", "--scenario", "scenarios/prop_blade.yaml"]
+    assert main([*both, "--out", str(tmp_path)]) == 2
+    assert "not both" in capsys.readouterr().err
