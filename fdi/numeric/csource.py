@@ -377,7 +377,6 @@ static unsigned char implicit_step(int gi, Bank *s, double *xs, const double *f0
     }}
     if (small) {{ ok = 1; break; }}
   }}
-  (void)IMPLICIT;
   if (!ok) memcpy(xs, x0, n * sizeof(double));
   return ok ? flags : (unsigned char)(flags | 8);
 }}

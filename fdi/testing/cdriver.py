@@ -55,3 +55,12 @@ def build(exe: Path, sources: Sequence[Path], *, flags: Sequence[str] = ()) -> s
         raise RuntimeError("no C compiler")
     cmd = [cc, "-std=c99", "-O2", "-Wall", "-Wextra", "-pedantic", "-Werror", *flags, "-o", str(exe)]
     return subprocess.run([*cmd, *map(str, sources), "-lm"], capture_output=True, text=True)
+
+
+def compile_object(obj: Path, source: Path) -> subprocess.CompletedProcess:
+    """Compile ``source`` alone into ``obj`` (ISO C99, every warning an error)."""
+    cc = compiler()
+    if cc is None:
+        raise RuntimeError("no C compiler")
+    cmd = [cc, "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-c", "-o", str(obj), str(source)]
+    return subprocess.run(cmd, capture_output=True, text=True)

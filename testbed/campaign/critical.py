@@ -29,7 +29,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
-from numpy.lib.stride_tricks import sliding_window_view
 
 from testbed.scenario import Cusum, Persistence, TemporalFilter
 
@@ -47,21 +46,9 @@ def _segments(time: np.ndarray, onset: float | None) -> tuple[np.ndarray, np.nda
     return before, ~before
 
 
-def kth_largest_windows(u: np.ndarray, k: int, n: int) -> np.ndarray:
-    """k-th largest value of each trailing window of ``n`` samples (zero-padded at the start).
-
-    Examples
-    --------
-    >>> kth_largest_windows(np.array([0.0, 2.0, 3.0, 1.0]), k=2, n=3).tolist()
-    [0.0, 0.0, 2.0, 2.0]
-    """
-    x = np.concatenate((np.zeros(n - 1), np.asarray(u, dtype=float)))
-    w = sliding_window_view(x, n)
-    return np.partition(w, n - k, axis=1)[:, n - k]
-
-
 def max_kth_largest(u: np.ndarray, k: int, n: int, mask: np.ndarray) -> float:
-    """``kth_largest_windows(u, k, n)[mask].max()`` without forming the windows.
+    """Largest k-th order statistic of the trailing ``n``-sample windows (zero-padded at the
+    start) that end inside ``mask``, without forming the windows.
 
     The answer is one of the values of ``u`` (or 0): the largest ``v`` such that a window
     ending inside ``mask`` holds at least ``k`` samples ``>= v``. That is monotone in ``v``,

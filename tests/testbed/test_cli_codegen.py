@@ -4,15 +4,15 @@ from __future__ import annotations
 
 import os
 import re
-import shutil
 import subprocess
 import sys
 
 import pytest
 
+from fdi.testing.cdriver import build, compile_object, compiler
 from testbed.cli import main
 
-CC = shutil.which("cc") or shutil.which("gcc")
+CC = compiler()
 
 
 @pytest.mark.skipif(CC is None, reason="no C compiler")
@@ -20,11 +20,7 @@ def test_uav_bank_exports_and_compiles(tmp_path, capsys) -> None:
     assert main(["codegen", "fdi/models/fixed_wing_uav.yaml", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "43 residuals" in out and "integrator rk4" in out
-    proc = subprocess.run(
-        [CC, "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-c", "-o", str(tmp_path / "rb.o"),
-         str(tmp_path / "residual_bank.c")],
-        capture_output=True, text=True,
-    )  # fmt: skip
+    proc = compile_object(tmp_path / "rb.o", tmp_path / "residual_bank.c")
     assert proc.returncode == 0, proc.stderr
     src = (tmp_path / "residual_bank.c").read_text(encoding="utf-8")
     assert set(re.findall(r'#include [<"]([^>"]+)[>"]', src)) == {"residual_bank.h", "math.h", "string.h"}
@@ -38,10 +34,7 @@ def test_uav_bank_exports_and_compiles(tmp_path, capsys) -> None:
         encoding="utf-8",
     )
     exe = tmp_path / "main"
-    link = subprocess.run(
-        [CC, "-std=c99", "-o", str(exe), str(tmp_path / "main.c"), str(tmp_path / "rb.o"), "-lm"],
-        capture_output=True, text=True,
-    )  # fmt: skip
+    link = build(exe, [tmp_path / "main.c", tmp_path / "rb.o"])
     assert link.returncode == 0, link.stderr
     assert subprocess.run([str(exe)]).returncode == 0
 
@@ -90,11 +83,7 @@ def test_scenario_export_writes_bank_and_detector(tmp_path, capsys) -> None:
     assert "persistence 25 of 50" in header and "#define RD_NRESIDUALS 43" in header
     # the unit's perturbed parameters, not the nominal ones, are the bank's defaults
     assert "rb_parameter_values" in (out / "residual_bank.c").read_text()
-    proc = subprocess.run(
-        [CC, "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-c", "-o", str(out / "d.o"),
-         str(out / "residual_detector.c")],
-        capture_output=True, text=True,
-    )  # fmt: skip
+    proc = compile_object(out / "d.o", out / "residual_detector.c")
     assert proc.returncode == 0, proc.stderr
 
 

@@ -5,12 +5,19 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numpy.lib.stride_tricks import sliding_window_view
 
-from testbed.campaign.critical import critical_multipliers, kth_largest_windows, max_kth_largest
+from testbed.campaign.critical import critical_multipliers, max_kth_largest
 from testbed.run.detection import filtered_alarm
 from testbed.scenario import Cusum, Persistence
 
 LIVE = 1.0
+
+
+def kth_largest_windows(u: np.ndarray, k: int, n: int) -> np.ndarray:
+    """Reference: k-th largest value of each trailing window of ``n`` samples (zero-padded)."""
+    x = np.concatenate((np.zeros(n - 1), np.asarray(u, dtype=float)))
+    return np.partition(sliding_window_view(x, n), n - k, axis=1)[:, n - k]
 
 
 @given(st.lists(st.floats(0.0, 10.0), min_size=1, max_size=40), st.integers(1, 8), st.integers(0, 7))
