@@ -81,8 +81,20 @@ def test_scenario_export_writes_bank_and_detector(tmp_path, capsys) -> None:
     assert "calibrated detector of 43 residuals" in text and "buffer 1502 samples" in text
     header = (out / "residual_detector.h").read_text()
     assert "persistence 25 of 50" in header and "#define RD_NRESIDUALS 43" in header
-    # the unit's perturbed parameters, not the nominal ones, are the bank's defaults
-    assert "rb_parameter_values" in (out / "residual_bank.c").read_text()
+    # the unit's perturbed parameters (each within 10 %), not the nominal ones, are the defaults
+    src = (out / "residual_bank.c").read_text()
+
+    def table(name: str) -> list[str]:
+        body = re.search(name + r"\[RB_NPARAMETERS\] = \{(.*?)\};", src, flags=re.S).group(1)
+        return [x.strip().strip('"') for x in body.split(",")]
+
+    from fdi.model import load_model
+
+    nominal = load_model("fdi/models/fixed_wing_uav.yaml").symbolic.parameters
+    exported = dict(zip(table("rb_parameter_names"), map(float, table("rb_parameter_values")), strict=True))
+    ratios = [v / nominal[k] for k, v in exported.items() if nominal[k] != 0]
+    assert all(0.9 - 1e-12 <= r <= 1.1 + 1e-12 for r in ratios)
+    assert sum(abs(r - 1.0) > 1e-6 for r in ratios) > len(ratios) // 2
     proc = compile_object(out / "d.o", out / "residual_detector.c")
     assert proc.returncode == 0, proc.stderr
 
