@@ -1,15 +1,19 @@
-"""The project's single exception tree.
+"""The project's single exception tree, rooted here and shared by ``testbed``.
 
 Every error raised on purpose by ``fdi`` or ``testbed`` derives from :class:`TestbedError`
 and also from the matching builtin, so callers may catch either.
 
-    TestbedError
+    TestbedError                           (fdi.errors)
     ├── ModelError (ValueError)            bad model file or model content
     │   └── ExpressionError                an equation that does not parse or is not allowed
     ├── AnalysisError (ValueError)         an algorithm asked to do something it cannot
     ├── SolverError (RuntimeError)         numerical evaluation refused or failed
-    ├── ScenarioError (ValueError)         bad scenario or campaign file
-    └── SimulationError (RuntimeError)     the truth model could not be built or run
+    ├── ScenarioError (ValueError)         (testbed.errors) bad scenario, binding or log input
+    │   └── CampaignError                  (testbed.errors) bad campaign file or folder
+    └── SimulationError (RuntimeError)     (testbed.errors) the truth model could not be run
+
+``fdi`` defines the root and the library's own errors; the testbed's errors live in
+:mod:`testbed.errors` and subclass the same root, so ``except TestbedError`` catches both.
 """
 
 from __future__ import annotations
@@ -46,15 +50,13 @@ class SolverError(TestbedError, RuntimeError):
     """A numerical residual generator cannot be built or evaluated."""
 
 
-class ScenarioError(TestbedError, ValueError):
-    """A scenario or campaign file is invalid."""
-
-
-class SimulationError(TestbedError, RuntimeError):
-    """The truth simulation could not be set up or run."""
-
-
 def did_you_mean(word: str, candidates: Iterable[str]) -> str:
-    """Return a " (did you mean 'x'?)" suffix for the closest candidate, or ''."""
+    """Return a " (did you mean 'x'?)" suffix for the closest candidate, or ''.
+
+    Examples
+    --------
+    >>> did_you_mean("nroth", ["north", "east"])
+    " (did you mean 'north'?)"
+    """
     close = difflib.get_close_matches(word, list(candidates), n=1, cutoff=0.6)
     return f" (did you mean '{close[0]}'?)" if close else ""

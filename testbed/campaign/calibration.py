@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from fdi.errors import SimulationError
+from testbed.errors import SimulationError
 from testbed.run.calibration import Calibration, drift_ratio, fly, thresholds
 from testbed.run.detection import exceedance_ratio, filtered_alarm, rising_edges
 from testbed.run.sensitivity import emulate

@@ -36,7 +36,7 @@ from typing import Any, Literal, get_args
 
 import numpy as np
 
-from fdi.errors import ScenarioError
+from testbed.errors import CampaignError
 from testbed.scenario import Scenario
 from testbed.scenario.config import _jsonable
 from testbed.truth import ErrorModel, FaultSpec, Profile, SensorSpec, Turbulence, Wind
@@ -58,10 +58,6 @@ DRAW_ORDER = (
     "noise_scale",
     "turbulence_wind",
 )
-
-
-class CampaignError(ScenarioError):
-    """A campaign file, or a campaign folder, is invalid."""
 
 
 # --------------------------------------------------------------------------- dispersions

@@ -45,8 +45,9 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from fdi.errors import ScenarioError, did_you_mean
+from fdi.errors import did_you_mean
 from fdi.yamlio import KeyPath, YamlDoc, check_mapping, expect_number, load_yaml, parse_yaml
+from testbed.errors import ScenarioError
 from testbed.scenario import Scenario, load_scenario
 from testbed.scenario.parse import THRESHOLD_KEYS, threshold_policy
 from testbed.truth import FAULT_KINDS, Profile, Turbulence, Wind

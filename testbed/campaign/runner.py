@@ -20,7 +20,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from fdi.errors import SimulationError
+from testbed.config.binding import binding_digest
+from testbed.errors import SimulationError
 from testbed.run.cache import code_version, read_json, write_json_atomic
 from testbed.run.calibration import Calibration
 
@@ -150,7 +151,7 @@ def run_campaign(
     say = log or (lambda msg: None)
     folder_path = Path(out) if out is not None else Path("results") / campaign.name
     code = campaign_code_version()
-    key = campaign.fingerprint(code)
+    key = campaign.fingerprint(code, binding_digest(campaign.base.model))
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
     with CampaignFolder(folder_path) as folder:

@@ -36,7 +36,7 @@ class WorkerSetup:
         k = (parameter_seed, scenario.fdi.parameter_error)
         if k not in self.units:
             base = self.fdi
-            values, factors = fdi_parameters(scenario, base.model, parameter_seed)
+            values, factors = fdi_parameters(scenario, base.model, parameter_seed, base.declared)
             bank = ResidualBank(
                 base.model,
                 base.generators,
@@ -57,6 +57,6 @@ def worker_setup(campaign: Campaign) -> WorkerSetup:
     if _SETUP and _SETUP[0].key == key:
         return _SETUP[0]
     fdi = build_fdi(campaign.base, seed=0)
-    setup = WorkerSetup(key=key, fdi=fdi, hypotheses=hypotheses(fdi.model))
+    setup = WorkerSetup(key=key, fdi=fdi, hypotheses=hypotheses(fdi.model, fdi.declared))
     _SETUP[:] = [setup]
     return setup

@@ -43,8 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _screening_flight(path: Path, seed: int, duration: float):
     import numpy as np
 
-    from fdi.errors import ScenarioError
     from fdi.yamlio import load_yaml
+    from testbed.errors import ScenarioError
     from testbed.truth import TruthModel, parse_truth_config
 
     doc = load_yaml(path, error=ScenarioError)

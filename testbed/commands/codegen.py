@@ -73,8 +73,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _scenario(args: argparse.Namespace) -> int:
-    from fdi.errors import ScenarioError
     from fdi.numeric.export import export_c
+    from testbed.errors import ScenarioError
     from testbed.run.bank import build_fdi, seed_streams
     from testbed.run.export import export_detector
     from testbed.run.pipeline import calibration_for

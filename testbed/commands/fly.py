@@ -6,8 +6,9 @@ import argparse
 import json
 from pathlib import Path
 
-from fdi.errors import ScenarioError, did_you_mean
+from fdi.errors import did_you_mean
 from fdi.yamlio import check_mapping, load_yaml
+from testbed.errors import ScenarioError
 
 #: Top-level keys of a scenario file (the ``fdi`` part is not used here).
 SCENARIO_KEYS = ("name", "description", "seed", "aircraft", "model", "flight", "sensors", "faults", "fdi")

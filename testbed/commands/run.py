@@ -29,7 +29,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from fdi.errors import ScenarioError
+    from testbed.errors import ScenarioError
     from testbed.run import human_summary, run_scenario, summary, write_results
     from testbed.scenario import load_scenario
 

@@ -1,10 +1,11 @@
-"""The FDI side of a run: model, residual bank, perturbed parameters and signal binding.
+"""The FDI side of a run: model, binding, residual bank and perturbed parameters.
 
-Built once per run from the scenario (:func:`build_fdi`). The bank choice resolves to
-(names, generators); the FDI parameters are the model's nominal values scaled by factors
-drawn from U[1 - e, 1 + e] with the scenario's root seed (one FDI unit: the calibration
-flights and the run share them). Physical constants and the home point (the ``environment``
-and ``home`` groups of the aircraft's parameter file) stay exact.
+Built once per run from the scenario (:func:`build_fdi`). The model's binding file
+(:mod:`testbed.config.binding`) says how the model meets the aircraft; the bank choice
+resolves to (names, generators); the FDI parameters are the model's nominal values scaled
+by factors drawn from U[1 - e, 1 + e] with the scenario's root seed (one FDI unit: the
+calibration flights and the run share them). The parameter groups the binding names as
+exact (physical constants, the home point) stay exact.
 """
 
 from __future__ import annotations
@@ -18,28 +19,18 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from fdi.errors import ModelError, ScenarioError, did_you_mean
+from fdi.errors import ModelError, did_you_mean
 from fdi.model import StructuralModel, load_model
 from fdi.resgen import ConditionedSearch, ResidualGenerator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash, unique_names
+from testbed.config import ModelBinding, load_binding
+from testbed.errors import ScenarioError
 from testbed.scenario import Binding, Scenario, ThresholdPolicy, bank_file, bind
 from testbed.truth.parameters import load_parameters, parameters_path
 
 if TYPE_CHECKING:  # pragma: no cover
     from fdi.numeric import BankResult, ResidualBank
     from testbed.truth import FlightLog
-
-#: Residual equations that equate two angles: their residual is wrapped to (-pi, pi]
-#: (fixed_wing_uav.md: s9 and s14 wrap at +-pi; c8 is an atan2 course).
-ANGLE_RESIDUAL_EQUATIONS = frozenset({"c8", "s9", "s14"})
-
-#: Parameter groups of ``parameters.yaml`` that are physical constants, not model parameters.
-EXACT_PARAMETER_GROUPS = ("environment", "home")
-
-#: The paper's Sec. V-C generator (fixed_wing_uav.md): the propeller residual on s22.
-PAPER_PROPELLER_SET = frozenset(
-    "c91 c92 c94 c95 c96 c99 c100 c101 c107 c109 c110 c112 c113 s12 s17 s20 s21 s22 d_n_p".split()
-)
 
 
 def seed_streams(root: int, n_calibration: int) -> dict[str, Any]:
@@ -102,7 +93,7 @@ def resolve_bank(
 
 
 def fdi_parameters(
-    scenario: Scenario, model: StructuralModel, seed: int
+    scenario: Scenario, model: StructuralModel, seed: int, binding: ModelBinding
 ) -> tuple[dict[str, float], dict[str, float]]:
     """(perturbed parameters, their factors) of the FDI unit."""
     from fdi.numeric import perturb_parameters
@@ -110,7 +101,7 @@ def fdi_parameters(
     assert model.symbolic is not None
     nominal = dict(model.symbolic.parameters)
     groups = load_parameters(parameters_path(scenario.aircraft)).groups
-    keep = [p for p in nominal if groups.get(p) in EXACT_PARAMETER_GROUPS]
+    keep = [p for p in nominal if groups.get(p) in binding.exact_parameter_groups]
     values = perturb_parameters(nominal, margin=scenario.fdi.parameter_error, seed=seed, keep=keep)
     factors = {k: (values[k] / v if v != 0 else 1.0) for k, v in nominal.items()}
     return values, factors
@@ -121,7 +112,8 @@ class FdiSetup:
     """Everything the FDI side of a run needs, built and checked once."""
 
     model: StructuralModel
-    binding: Binding
+    declared: ModelBinding  #: the model's binding file
+    binding: Binding  #: its signal binding with the scenario's overrides
     names: tuple[str, ...]
     generators: tuple[ResidualGenerator, ...]
     bank: ResidualBank
@@ -136,23 +128,25 @@ class FdiSetup:
         return {n: tuple(g.faults) for n, g in zip(self.names, self.generators, strict=True)}
 
     @property
-    def propeller_residual(self) -> str | None:
-        """The Sec. V-C residual: the s22 generator closest to the paper's set."""
+    def highlight_residual(self) -> str | None:
+        """The binding's highlighted residual: the generator with its residual equation over
+        its required equations whose set is closest to its reference set."""
+        h = self.declared.highlight
+        if h is None:
+            return None
+        ref = set(h.closest_to)
         best, score = None, -1
         for n, g in zip(self.names, self.generators, strict=True):
-            if g.residual == "s22" and "c95" in g.mso and "c96" in g.mso:
-                s = len(PAPER_PROPELLER_SET & set(g.mso)) - len(set(g.mso) - PAPER_PROPELLER_SET)
+            if g.residual == h.residual and set(h.requires) <= set(g.mso):
+                s = len(ref & set(g.mso)) - len(set(g.mso) - ref)
                 if s > score:
                     best, score = n, s
         return best
 
     @property
     def angle_residuals(self) -> frozenset[str]:
-        return frozenset(
-            n
-            for n, g in zip(self.names, self.generators, strict=True)
-            if g.residual in ANGLE_RESIDUAL_EQUATIONS
-        )
+        angles = set(self.declared.angle_residuals)
+        return frozenset(n for n, g in zip(self.names, self.generators, strict=True) if g.residual in angles)
 
     def conditioned(
         self, result: BankResult, time: np.ndarray, policy: ThresholdPolicy
@@ -215,15 +209,22 @@ def build_fdi(scenario: Scenario, *, seed: int, model: StructuralModel | None = 
         except ModelError as exc:
             raise ScenarioError(f"{scenario.source}: model: {exc}") from None
     params_truth = load_parameters(parameters_path(scenario.aircraft))
-    binding = bind(model, scenario.fdi.binding, parameters=params_truth)
+    declared = load_binding(model, scenario.model)
+    if declared.aircraft != scenario.aircraft:
+        raise ScenarioError(
+            f"{declared.source}: binds model '{model.name}' to aircraft '{declared.aircraft}', "
+            f"but the scenario flies '{scenario.aircraft}'"
+        )
+    binding = bind(model, declared, scenario.fdi.binding, parameters=params_truth)
     names, gens, source = resolve_bank(scenario, model)
-    values, factors = fdi_parameters(scenario, model, seed)
+    values, factors = fdi_parameters(scenario, model, seed, declared)
     bank = ResidualBank(model, gens, names=names, parameters=values, integrator=scenario.fdi.integrator)
     unbound = [k for k in bank.inputs if k not in binding.mapping]
     if unbound:
         raise ScenarioError(f"bank inputs {unbound} are not bound to flight-log channels")
     return FdiSetup(
         model=model,
+        declared=declared,
         binding=binding,
         names=tuple(names),
         generators=tuple(gens),

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 from scipy.stats import norm
 
-from fdi.errors import SimulationError
+from testbed.errors import SimulationError
 from testbed.scenario import Scenario, ThresholdPolicy
 from testbed.truth import FlightLog, TruthModel
 

@@ -21,8 +21,8 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from fdi.errors import ScenarioError
 from fdi.numeric.export import check_c_identifier, write_files
+from testbed.errors import ScenarioError
 from testbed.scenario import Cusum, Persistence, ThresholdPolicy
 
 from .calibration import Calibration

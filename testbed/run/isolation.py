@@ -1,10 +1,11 @@
 """Isolation: fault candidates consistent with the triggered residuals.
 
-Single-fault hypotheses are the components of the fault table (the propeller violates c93
-and c95 together, the motor c99, each sensor channel its s-equation, each control surface
-its actuator equation) and every other structural fault of the model as itself. The
-signature of a hypothesis is the set of residuals structurally sensitive to any of its
-equations (the bank's fault signature matrix, columns OR-ed).
+Single-fault hypotheses are the components of the model's binding file (each physical
+component violates its equations together, each sensor channel its sensor equation;
+:mod:`testbed.config.binding`) and every other structural fault of the model as itself,
+attributed to a component by its equation group. The signature of a hypothesis is the set
+of residuals structurally sensitive to any of its equations (the bank's fault signature
+matrix, columns OR-ed).
 
 With ``T`` the residuals that have alarmed so far, a hypothesis ``h`` *explains* the alarms
 when ``T`` is a subset of ``sig(h)`` (the fault signature matrix). Its *first responders*
@@ -13,8 +14,8 @@ are the residuals that respond most strongly to an emulated fault of ``h``
 are, in order of preference (the first non-empty rule wins):
 
 1. ``confirmed``: hypotheses that explain the alarms, whose first responders have all
-   alarmed, and moved in the emulated direction (exactly for the propeller and the motor,
-   whose faults have one physical sign; up to a global sign for biases and jams);
+   alarmed, and moved in the emulated direction (exactly for the components whose faults
+   have one physical sign, ``emulate.one_way``; up to a global sign for biases and jams);
 2. ``consistent``: hypotheses that explain the alarms and are not exonerated (a first
    responder that stayed silent exonerates; a hypothesis that cannot be emulated, e.g. an
    aerodynamic coefficient, is never exonerated);
@@ -28,20 +29,12 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from fdi.model import StructuralModel
-from testbed.scenario import PHYSICAL_FAULT_EQUATIONS, SENSOR_EQUATIONS
-from testbed.scenario.binding import COMPONENTS
 
-#: Component of a structural fault that is not in the fault table, by model equation group.
-GROUP_COMPONENTS = {
-    "propulsion": "propeller",
-    "motor": "motor",
-    "aerodynamics": "airframe aerodynamics",
-    "parameters": "mass and inertia",
-    "inputs": "actuators",
-    "sensors": "sensors",
-}
+if TYPE_CHECKING:  # pragma: no cover
+    from testbed.config import ModelBinding
 
 
 @dataclass(frozen=True)
@@ -53,27 +46,24 @@ class Hypothesis:
     component: str
 
 
-def hypotheses(model: StructuralModel) -> tuple[Hypothesis, ...]:
-    """The fault table's components plus every other structural fault of ``model``."""
+def hypotheses(model: StructuralModel, binding: ModelBinding) -> tuple[Hypothesis, ...]:
+    """The binding's components and sensors plus every other structural fault of ``model``."""
     out: list[Hypothesis] = []
     covered: set[str] = set()
     faults = set(model.faults)
-    by_target: dict[str, tuple[str, ...]] = {}
-    for (_kind, target), eqs in PHYSICAL_FAULT_EQUATIONS.items():
-        by_target.setdefault(target, eqs)
-    for target, eqs in by_target.items():
-        eqs = tuple(e for e in eqs if e in faults)
+    for name, comp in binding.components.items():
+        eqs = tuple(e for e in comp.equations if e in faults)
         if eqs:
-            out.append(Hypothesis(COMPONENTS[target], eqs, COMPONENTS[target]))
+            out.append(Hypothesis(name, eqs, name))
             covered.update(eqs)
-    for channel, eq in SENSOR_EQUATIONS.items():
-        if eq in faults:
-            out.append(Hypothesis(f"sensor:{channel}", (eq,), f"sensor:{channel}"))
-            covered.add(eq)
+    for channel, entry in binding.sensors.items():
+        if entry.equation in faults:
+            out.append(Hypothesis(f"sensor:{channel}", (entry.equation,), f"sensor:{channel}"))
+            covered.add(entry.equation)
     for f in model.faults:
         if f not in covered:
             group = model.equation(f).group or ""
-            out.append(Hypothesis(f, (f,), GROUP_COMPONENTS.get(group, group or f)))
+            out.append(Hypothesis(f, (f,), binding.groups.get(group, group or f)))
     return tuple(out)
 
 

@@ -19,7 +19,8 @@ from typing import Any
 
 import numpy as np
 
-from testbed.scenario import Scenario, fault_component, fault_equations
+from testbed.config.binding import binding_digest
+from testbed.scenario import Scenario
 from testbed.truth import FlightLog
 
 from .bank import FdiSetup, build_fdi, seed_streams
@@ -27,7 +28,7 @@ from .cache import cache_dir, code_version, read_json, write_json_atomic
 from .calibration import Calibration, calibrate, fly
 from .detection import RunDetection, detect
 from .isolation import Hypothesis, Isolation, hypotheses, isolate, isolation_verdict
-from .sensitivity import direction_consistent, emulate, first_responders, prebuild
+from .sensitivity import direction_consistent, emulate, first_responders, one_way, prebuild
 
 Progress = Callable[[str], None]
 
@@ -58,9 +59,10 @@ class RunResult:
     def injected(self) -> list[dict[str, Any]]:
         out = []
         names = {h.name for h in self.hypotheses}
+        declared = self.fdi.declared
         for i, f in enumerate(self.scenario.faults):
-            comp = fault_component(f)
-            eqs = fault_equations(f)
+            comp = declared.fault_component(f)
+            eqs = declared.fault_equations(f)
             hyp = comp if comp in names else (f"sensor:{f.target}" if f"sensor:{f.target}" in names else None)
             if hyp is None:  # a whole-sensor target: one hypothesis per channel
                 hyp_list = [h.name for h in self.hypotheses if set(h.equations) & set(eqs)]
@@ -134,7 +136,9 @@ def observed_signs(
 def calibration_for(
     scenario: Scenario, fdi: FdiSetup, seeds: tuple[int, ...], results: Path, progress: Progress | None
 ) -> Calibration:
-    key = scenario.calibration_key(fdi.model_hash, fdi.bank_hash(), code_version())
+    key = scenario.calibration_key(
+        fdi.model_hash, fdi.bank_hash(), binding_digest(scenario.model), code_version()
+    )
     path = cache_dir(results) / f"{scenario.name}-{key}.json"
     data = read_json(path)
     if data is not None and data.get("key") == key:
@@ -204,7 +208,7 @@ def run_scenario(
         )
     cal = calibration_for(scenario, fdi, streams["calibration"], results, progress)
     t2 = time.perf_counter()
-    hyps = hypotheses(fdi.model)
+    hyps = hypotheses(fdi.model, fdi.declared)
     result = RunResult(scenario=scenario, seeds=streams, fdi=fdi, calibration=cal, log=None, hypotheses=hyps)
     log = fly(scenario, streams["flight"])
     result.log = log
@@ -224,7 +228,7 @@ def run_scenario(
         hyps,
         fdi.sensitivity,
         first,
-        lambda h: direction_consistent(h, cal.sensitivity, observed),
+        lambda h: direction_consistent(h, cal.sensitivity, observed, one_way(fdi)),
     )
     t4 = time.perf_counter()
     result.timings = {

@@ -33,9 +33,9 @@ def _load(result_dir: Path) -> tuple[dict[str, Any], Any]:
 
 
 def chosen_residuals(summary: dict[str, Any]) -> list[str]:
-    """Which residuals to draw, the propeller residual first."""
+    """Which residuals to draw, the binding's highlighted residual first."""
     res = summary["residuals"]
-    prop = summary.get("propeller_residual")
+    prop = (summary.get("highlight") or {}).get("residual")
     trig = sorted((r for r in res if r["first_alarm_s"] is not None), key=lambda r: r["first_alarm_s"])
     if not trig:
         trig = sorted(res, key=lambda r: -(r["peak_ratio"] or 0.0))
@@ -85,9 +85,8 @@ def plot_run(result_dir: Path, path: Path | None = None) -> Path:
         if fa is not None:
             ax.axvline(fa, color="tab:orange", lw=1.4, label=f"first alarm {fa:.2f} s")
         sens = ", ".join(info["sensitive_to"][:8]) + (" ..." if len(info["sensitive_to"]) > 8 else "")
-        title = f"{name}" + (
-            " (Sec. V-C propeller residual)" if name == summary.get("propeller_residual") else ""
-        )
+        highlight = summary.get("highlight") or {}
+        title = f"{name}" + (f" ({highlight['label']})" if name == highlight.get("residual") else "")
         ax.set_title(f"{title}  -  sensitive to {sens or 'no fault'}", fontsize=8, loc="left")
         ax.grid(True, lw=0.3)
         ax.tick_params(labelsize=7)

@@ -114,7 +114,8 @@ def summary(result: RunResult) -> dict[str, Any]:
             }
         )
     out["residuals"] = residuals
-    out["propeller_residual"] = result.fdi.propeller_residual
+    h = result.fdi.declared.highlight
+    out["highlight"] = {"residual": result.fdi.highlight_residual, "label": h.label if h else None}
     pol = sc.fdi.thresholds
     flt = pol.filter
     out["calibration"] = {

@@ -4,17 +4,16 @@ The fault signature matrix says which residuals *can* respond to a fault; with n
 10 % parameter errors, many respond so weakly that they never alarm. To exonerate a
 hypothesis from the silence of its residuals, only the residuals that respond *most* to it
 may count. They are found by emulating the fault on a fault-free calibration flight and
-re-evaluating the bank:
+re-evaluating the bank, as the model's binding file says (:mod:`testbed.config.binding`):
 
-* a sensor fault: a bias of the reference size (:data:`SENSOR_FAULT_SIZE`) on its channel
-  from the start of detection on;
-* an actuator fault (c117, c118, c120): the surface jammed at the start of detection: the
-  FDI sees ``2 u(t) - u(t0)`` while the surface follows ``u(t)`` (the mismatch of a jam);
-* the propeller (c93, c95): the FDI model's C_T and C_P polynomials scaled by 1 / (1 - 0.2),
-  the mismatch of 20 % blade damage;
-* the motor (c99): the FDI model's R_m halved, the mismatch of a doubled winding resistance.
+* a sensor fault: a bias of the binding's reference size (``sensors.<channel>.fault_size``)
+  on the variables its channel feeds, from the start of detection on;
+* a component with ``emulate.jam``: the surface jammed at the start of detection: the FDI
+  sees ``2 u(t) - u(t0)`` while the surface follows ``u(t)`` (the mismatch of a jam);
+* a component with ``emulate.parameters``: the FDI parameters scaled by the given factors,
+  the model mismatch of the reference fault (e.g. C_T and C_P over 0.8 for 20 % blade damage).
 
-For each residual the response is the 90th percentile, after settling, of
+For each residual the response is the 90th percentile, after ``live_from``, of
 ``|r_emulated - r_healthy| / (J std)`` (threshold units). The *first responders* of a
 hypothesis are the residuals whose response is at least ``KAPPA`` times the largest one
 and above ``MIN_RESPONSE``: if the hypothesis were true, they would be the first to alarm.
@@ -22,6 +21,7 @@ and above ``MIN_RESPONSE``: if the hypothesis were true, they would be the first
 
 from __future__ import annotations
 
+import fnmatch
 from collections.abc import Callable, Mapping
 from concurrent.futures import Future, ThreadPoolExecutor
 
@@ -32,47 +32,33 @@ from testbed.truth import FlightLog
 from .bank import FdiSetup
 from .calibration import Calibration
 
-#: Reference sensor fault sizes (about 5-10x each sensor's noise; SI units, radians).
-SENSOR_FAULT_SIZE: Mapping[str, float] = {
-    "a_m_x": 0.5,
-    "a_m_y": 0.5,
-    "a_m_z": 0.5,
-    "p_m": 0.02,
-    "q_m": 0.02,
-    "r_m": 0.02,
-    "phi_m": 0.05,
-    "theta_m": 0.05,
-    "psi_m": 0.05,
-    "lat_gps": 5.0 / 6.37e6,
-    "lon_gps": 5.0 / 5.0e6,
-    "z_gps": 5.0,
-    "Vg_gps": 1.0,
-    "chi_gps": 0.1,
-    "P_bar": 100.0,
-    "T_m": 2.0,
-    "Pt_m": 20.0,
-    "alpha_m": 0.05,
-    "beta_m": 0.05,
-    "V_mot_m": 0.5,
-    "I_mot_m": 1.0,
-    "n_m": 2.0,
-}
 KAPPA = 0.5
 MIN_RESPONSE = 0.25  #: below a quarter of a threshold, a residual is not a responder at all
-PROPELLER_DAMAGE = 0.2
-MOTOR_R_FACTOR = 2.0
 
 
 def parameter_faults(fdi: FdiSetup) -> dict[str, dict[str, float]]:
-    """Hypothesis -> the FDI parameter changes that emulate it."""
+    """Hypothesis -> the FDI parameter changes that emulate it (binding ``emulate.parameters``)."""
     p = fdi.parameters
     out = {}
-    prop = {k: p[k] / (1.0 - PROPELLER_DAMAGE) for k in p if k.startswith(("C_T_", "C_P_"))}
-    if prop:
-        out["propeller"] = prop
-    if "R_m" in p:
-        out["motor"] = {"R_m": p["R_m"] / MOTOR_R_FACTOR}
+    for name, comp in fdi.declared.components.items():
+        em = comp.emulate
+        if em is None or not em.parameters:
+            continue
+        changes: dict[str, float] = {}
+        for pattern, factor in em.parameters.items():
+            for k in fnmatch.filter(p, pattern):
+                changes[k] = p[k] * factor
+        if changes:
+            out[name] = changes
     return out
+
+
+def one_way(fdi: FdiSetup) -> frozenset[str]:
+    """Hypotheses emulated in their only physical direction (binding ``emulate.one_way``);
+    the others (biases, jams) may have either sign."""
+    return frozenset(
+        n for n, c in fdi.declared.components.items() if c.emulate is not None and c.emulate.one_way
+    )
 
 
 def prebuild(fdi: FdiSetup) -> dict[str, Future]:
@@ -127,18 +113,22 @@ def emulate(
     angles = fdi.angle_residuals
     out: dict[str, dict[str, float]] = {}
     sig = fdi.binding.signals_from(log, fdi.bank.inputs)
-    for channel, size in SENSOR_FAULT_SIZE.items():
-        if channel not in inputs:
+    channels = fdi.declared.channels  # the model variables each sensor channel feeds
+    for channel, entry in fdi.declared.sensors.items():
+        fed = [v for v in inputs if channels.get(v) == channel]
+        if not fed:
             continue
-        res = fdi.bank.run(log.time, {**sig, channel: np.where(live, sig[channel] + size, sig[channel])})
+        biased = {v: np.where(live, sig[v] + entry.fault_size, sig[v]) for v in fed}
+        res = fdi.bank.run(log.time, {**sig, **biased})
         out[f"sensor:{channel}"] = _response(healthy, res.residuals, live, cal, angles)
     k0 = int(np.argmax(live)) if live.any() else 0
-    for surface, var in (("aileron", "delta_a_inp"), ("elevator", "delta_e_inp"), ("rudder", "delta_r_inp")):
-        if var in inputs:
+    for name, comp in fdi.declared.components.items():
+        var = comp.emulate.jam if comp.emulate is not None else None
+        if var is not None and var in inputs:
             u = sig[var]
             jam = np.where(live, 2.0 * u - u[k0], u)
             res = fdi.bank.run(log.time, {**sig, var: jam})
-            out[surface] = _response(healthy, res.residuals, live, cal, angles)
+            out[name] = _response(healthy, res.residuals, live, cal, angles)
     banks = dict(banks or {})
     for h, changes in parameter_faults(fdi).items():
         bank = banks[h].result() if h in banks else fdi.with_parameters(changes)
@@ -146,11 +136,6 @@ def emulate(
     if progress:
         progress(f"fault sensitivity: {len(out)} hypotheses emulated on a calibration flight")
     return out
-
-
-#: Hypotheses emulated in their only physical direction (damage lowers C_T and C_P, the
-#: winding resistance rises); the others (biases, jams) may have either sign.
-ONE_WAY = frozenset({"propeller", "motor"})
 
 
 def first_responders(sensitivity: Mapping[str, Mapping[str, float]]) -> dict[str, frozenset[str]]:
@@ -166,16 +151,19 @@ def first_responders(sensitivity: Mapping[str, Mapping[str, float]]) -> dict[str
 
 
 def direction_consistent(
-    hypothesis: str, sensitivity: Mapping[str, Mapping[str, float]], observed: Mapping[str, float]
+    hypothesis: str,
+    sensitivity: Mapping[str, Mapping[str, float]],
+    observed: Mapping[str, float],
+    one_way: frozenset[str] = frozenset(),
 ) -> bool:
     """Do the observed deviation signs of the triggered first responders match the emulated
-    ones (exactly for one-way hypotheses, up to one global sign otherwise)?"""
+    ones (exactly for ``one_way`` hypotheses, up to one global sign otherwise)?"""
     resp = sensitivity.get(hypothesis, {})
     first = first_responders({hypothesis: resp})[hypothesis]
     pairs = [(np.sign(resp[r]), np.sign(observed[r])) for r in first if r in observed and observed[r] != 0]
     if not pairs:
         return True
     same = all(a == b for a, b in pairs)
-    if hypothesis in ONE_WAY:
+    if hypothesis in one_way:
         return same
     return same or all(a == -b for a, b in pairs)

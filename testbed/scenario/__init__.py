@@ -10,21 +10,11 @@ detection and isolation -> scores -> report)::
 
 :func:`load_scenario` raises :class:`~fdi.errors.ScenarioError` ``file:line: key.path:
 message`` with a did-you-mean hint; :func:`scenario_schema` is the JSON Schema;
-:mod:`testbed.scenario.binding` declares how flight-log channels feed the model's known
-variables and which model equations each injectable fault violates.
+:mod:`testbed.scenario.binding` binds the model's known variables to flight-log channels
+(the model's binding file, :mod:`testbed.config.binding`, plus the scenario's overrides).
 """
 
-from .binding import (
-    FAULT_TABLE_EQUATIONS,
-    LOG_CHANNELS,
-    PHYSICAL_FAULT_EQUATIONS,
-    SENSOR_EQUATIONS,
-    SIGNAL_BINDING,
-    Binding,
-    bind,
-    fault_component,
-    fault_equations,
-)
+from .binding import Binding, bind
 from .config import (
     BankChoice,
     Cusum,
@@ -39,12 +29,7 @@ from .parse import SCENARIO_KEYS, bank_file, load_scenario, parse_scenario, scen
 from .schema import scenario_schema, validate
 
 __all__ = [
-    "FAULT_TABLE_EQUATIONS",
-    "LOG_CHANNELS",
-    "PHYSICAL_FAULT_EQUATIONS",
     "SCENARIO_KEYS",
-    "SENSOR_EQUATIONS",
-    "SIGNAL_BINDING",
     "BankChoice",
     "Binding",
     "Cusum",
@@ -56,8 +41,6 @@ __all__ = [
     "ThresholdPolicy",
     "bank_file",
     "bind",
-    "fault_component",
-    "fault_equations",
     "load_scenario",
     "parse_scenario",
     "scenario_from_text",

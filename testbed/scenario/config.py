@@ -16,7 +16,8 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any, Literal, get_args
 
-from fdi.errors import ScenarioError, did_you_mean
+from fdi.errors import did_you_mean
+from testbed.errors import ScenarioError
 from testbed.truth import TruthConfig
 
 BankKind = Literal["selected", "all", "list"]

@@ -11,12 +11,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
-from fdi.errors import ScenarioError, did_you_mean
+from fdi.errors import did_you_mean
 from fdi.yamlio import KeyPath, YamlDoc, check_mapping, expect_number, load_yaml, parse_yaml
+from testbed.errors import ScenarioError
 from testbed.truth import parse_truth_config
+from testbed.truth.channels import LOG_CHANNELS
 from testbed.truth.parameters import AIRCRAFT_ROOT, DEFAULT_AIRCRAFT
 
-from .binding import LOG_CHANNELS
 from .config import (
     BANK_KINDS,
     FILTER_KINDS,

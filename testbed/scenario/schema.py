@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from testbed.truth.config import InitialState
 from testbed.truth.config_yaml import FAULT_KEYS, FLIGHT_KEYS, PROFILE_KEYS, SENSOR_KEYS
 from testbed.truth.faults import FAULT_KINDS, PROFILE_SHAPES
 from testbed.truth.sensors import SENSOR_TYPES
@@ -19,6 +20,10 @@ from .config import BANK_KINDS, FILTER_KINDS, INTEGRATORS, QUANTILE_METHODS
 from .parse import FDI_KEYS, INLINE_KEYS, SCENARIO_KEYS, THRESHOLD_KEYS
 
 NUM: dict[str, Any] = {"type": "number"}
+#: Optional start position keys of ``flight.initial`` (radians).
+INITIAL_POSITION = tuple(
+    f for f in InitialState.__dataclass_fields__ if f not in ("altitude", "airspeed", "heading")
+)
 
 
 def _obj(props: dict[str, Any], required: tuple[str, ...] = (), **extra: Any) -> dict[str, Any]:
@@ -102,9 +107,7 @@ def scenario_schema() -> dict[str, Any]:
                 {
                     "altitude": _num(0, excl=True),
                     "airspeed": _num(8, 35),
-                    "heading": NUM,
-                    "lat": NUM,
-                    "lon": NUM,
+                    **dict.fromkeys(("heading", *INITIAL_POSITION), NUM),
                 }
             ),
             "wind": _obj({"north": NUM, "east": NUM, "down": NUM}),

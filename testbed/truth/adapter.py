@@ -14,7 +14,7 @@ from pathlib import Path
 
 import jsbsim
 
-from fdi.errors import SimulationError
+from testbed.errors import SimulationError
 
 from .parameters import REPO_ROOT
 from .units import FT, K_PER_RANKINE, KGM3_PER_SLUGFT3, N_PER_LBF, PA_PER_PSF, W_PER_FTLBFPS

@@ -8,8 +8,8 @@ The control loops themselves run inside JSBSim (``systems/autopilot.xml``, see
   :data:`GUIDANCE_RATE` and advances through the list.
 
 Positions are local north/east of the home point on the parameter file's radii of
-curvature, n = (R_M + z) sin(lat - lat0), e = (R_N + z) cos(lat) sin(lon - lon0) (c104-c105
-with the cos(lat) factor that the paper's garbled c105 omits).
+curvature, n = (R_M + z) sin(lat - lat0), e = (R_N + z) cos(lat) sin(lon - lon0) (the paper's
+Earth equations, with the cos(lat) factor that its garbled east-position cell omits).
 """
 
 from __future__ import annotations

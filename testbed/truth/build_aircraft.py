@@ -40,9 +40,9 @@ Battery, ESC and DC motor (``systems/motor.xml``), with the ESC duty d = throttl
     V_oc   = V_bat_empty + (V_bat_full - V_bat_empty) f(SOC) - V_drop   LiPo rest voltage
     R_b    = k_Rbat R_bat + R_s                         battery + ESC series resistance
     I      = clip((d V_oc - E) / (k_Rm R_m + d^2 R_b), 0, I_esc_max)
-    V_mot  = E + I k_Rm R_m                             motor terminal voltage (c99)
-    I_i    = I - I_0 - E/R_1                            (c101)
-    P_mot  = E I_i                                      shaft power (c100)
+    V_mot  = E + I k_Rm R_m                             motor terminal voltage
+    I_i    = I - I_0 - E/R_1                            armature current
+    P_mot  = E I_i                                      shaft power
     I_bat  = (V_oc - sqrt(V_oc^2 - 4 R_b V_mot I)) / (2 R_b)   lossless ESC: V_term I_bat = V_mot I
     SOC    = SOC_0 - int I_bat dt / (3600 capacity_Ah)
     The current follows from V_mot = d (V_oc - I_bat R_b) with I_bat = d I (average-model

@@ -115,6 +115,16 @@ INPUT_CHANNELS = MappingProxyType(_INPUTS)
 COMMAND_CHANNELS = MappingProxyType(_COMMANDS)
 SENSOR_CHANNELS = MappingProxyType(_SENSORS)
 
+#: Every channel of a flight log -> its group (truth, commands, inputs, sensors).
+LOG_CHANNELS = MappingProxyType(
+    {
+        **dict.fromkeys(_TRUTH, "truth"),
+        **dict.fromkeys(_COMMANDS, "commands"),
+        **dict.fromkeys(_INPUTS, "inputs"),
+        **dict.fromkeys(_SENSORS, "sensors"),
+    }
+)
+
 
 def unit_of(name: str) -> str:
     """Unit of any logged signal (KeyError if the name is unknown)."""

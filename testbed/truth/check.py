@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fdi.errors import SimulationError
+from testbed.errors import SimulationError
 
 from .config import TruthConfig
 from .log import FlightLog

@@ -12,7 +12,8 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Literal, get_args
 
-from fdi.errors import ScenarioError, did_you_mean
+from fdi.errors import did_you_mean
+from testbed.errors import ScenarioError
 
 from .faults import FaultSpec
 from .parameters import DEFAULT_AIRCRAFT

@@ -50,8 +50,9 @@ from collections.abc import Callable
 from dataclasses import replace
 from typing import Any, TypeVar
 
-from fdi.errors import ScenarioError, did_you_mean
+from fdi.errors import did_you_mean
 from fdi.yamlio import KeyPath, YamlDoc, check_mapping, expect_number
+from testbed.errors import ScenarioError
 
 from .config import (
     TURBULENCE_LEVELS,

@@ -33,7 +33,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from fdi.errors import SimulationError
+from testbed.errors import SimulationError
 
 from .adapter import RAW_FACTORS, RAW_INDEX, RAW_KEYS, TURB_MILSPEC, WRITES, JSBSimAdapter, seed_for_jsbsim
 from .autopilot import (

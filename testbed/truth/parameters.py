@@ -12,8 +12,9 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
-from fdi.errors import SimulationError, did_you_mean
+from fdi.errors import did_you_mean
 from fdi.yamlio import YamlDoc, load_yaml
+from testbed.errors import SimulationError
 
 #: Repository root (``testbed/truth/parameters.py`` -> three levels up).
 REPO_ROOT = Path(__file__).resolve().parents[2]

@@ -32,8 +32,8 @@ from fdi.testing.cdriver import driver_source  # noqa: E402
 
 
 def flight(duration: float, seed: int = 1) -> tuple[np.ndarray, dict[str, np.ndarray]]:
-    from fdi.errors import ScenarioError
     from fdi.yamlio import load_yaml
+    from testbed.errors import ScenarioError
     from testbed.truth import TruthModel, parse_truth_config
 
     doc = load_yaml(ROOT / "scenarios" / "cruise_turns.yaml", error=ScenarioError)

@@ -30,8 +30,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from fdi.errors import ScenarioError  # noqa: E402
 from fdi.yamlio import load_yaml  # noqa: E402
+from testbed.errors import ScenarioError  # noqa: E402
 from testbed.truth import FaultSpec, TruthConfig, TruthModel, parse_truth_config  # noqa: E402
 from testbed.truth.adapter import TURB_MILSPEC, JSBSimAdapter  # noqa: E402
 

@@ -21,7 +21,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from fdi.errors import ScenarioError, did_you_mean
+from fdi.errors import did_you_mean
+from testbed.errors import ScenarioError
 
 from .profiles import Profile
 

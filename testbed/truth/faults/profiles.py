@@ -16,7 +16,7 @@ from typing import Literal, get_args
 
 import numpy as np
 
-from fdi.errors import ScenarioError
+from testbed.errors import ScenarioError
 
 ProfileShape = Literal["step", "ramp", "intermittent"]
 PROFILE_SHAPES: tuple[str, ...] = get_args(ProfileShape)

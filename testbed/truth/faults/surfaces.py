@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from fdi.errors import ScenarioError
+from testbed.errors import ScenarioError
 
 from .base import FaultSpec, PhysicalFault, register
 

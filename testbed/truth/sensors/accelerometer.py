@@ -1,4 +1,4 @@
-"""Three-axis MEMS accelerometer at the CG: specific force in body axes (Table XI s1-s3)."""
+"""Three-axis MEMS accelerometer at the CG: specific force in body axes (the paper's Table XI)."""
 
 from types import MappingProxyType
 

@@ -1,4 +1,4 @@
-"""Attitude and heading reference system output (Table XI s7-s9)."""
+"""Attitude and heading reference system output (the paper's Table XI)."""
 
 import math
 from types import MappingProxyType

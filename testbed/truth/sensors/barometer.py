@@ -1,4 +1,4 @@
-"""Static-pressure barometer (Table XI s15)."""
+"""Static-pressure barometer (the paper's Table XI)."""
 
 from types import MappingProxyType
 

@@ -23,7 +23,8 @@ from typing import ClassVar
 import numpy as np
 from scipy.signal import lfilter
 
-from fdi.errors import ScenarioError, did_you_mean
+from fdi.errors import did_you_mean
+from testbed.errors import ScenarioError
 
 from ..faults.base import SensorFault
 

@@ -1,4 +1,4 @@
-"""Motor current sensor (Table XI s21)."""
+"""Motor current sensor (the paper's Table XI)."""
 
 from types import MappingProxyType
 

@@ -1,4 +1,4 @@
-"""GPS receiver: position, ground speed and course (Table XI s10-s14)."""
+"""GPS receiver: position, ground speed and course (the paper's Table XI)."""
 
 from __future__ import annotations
 
@@ -54,9 +54,9 @@ class GPS(Sensor):
         self, terms: dict[str, np.ndarray], truth: Mapping[str, np.ndarray], idx: np.ndarray
     ) -> dict[str, np.ndarray]:
         lat, lon, z = truth["lat"][idx], truth["lon"][idx], truth["z"][idx]
-        s2 = np.sin(lat) ** 2
-        r_n = WGS84_A / np.sqrt(1.0 - WGS84_E2 * s2)
-        r_m = r_n * (1.0 - WGS84_E2) / (1.0 - WGS84_E2 * s2)
+        sin2 = np.sin(lat) ** 2
+        r_n = WGS84_A / np.sqrt(1.0 - WGS84_E2 * sin2)
+        r_m = r_n * (1.0 - WGS84_E2) / (1.0 - WGS84_E2 * sin2)
         vn, ve = terms["v_north"], terms["v_east"]
         return {
             "lat_gps": lat + terms["north"] / (r_m + z),

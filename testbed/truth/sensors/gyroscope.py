@@ -1,4 +1,4 @@
-"""Three-axis MEMS rate gyroscope (Table XI s4-s6)."""
+"""Three-axis MEMS rate gyroscope (the paper's Table XI)."""
 
 import math
 from types import MappingProxyType

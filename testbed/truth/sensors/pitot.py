@@ -1,4 +1,4 @@
-"""Pitot probe reporting absolute total pressure (Table XI s17)."""
+"""Pitot probe reporting absolute total pressure (the paper's Table XI)."""
 
 from types import MappingProxyType
 

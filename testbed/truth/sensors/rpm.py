@@ -1,4 +1,4 @@
-"""Propeller speed sensor (Table XI s22)."""
+"""Propeller speed sensor (the paper's Table XI)."""
 
 from types import MappingProxyType
 

@@ -1,4 +1,4 @@
-"""Outside-air thermometer (Table XI s16)."""
+"""Outside-air thermometer (the paper's Table XI)."""
 
 from types import MappingProxyType
 

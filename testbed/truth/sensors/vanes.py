@@ -1,4 +1,4 @@
-"""Angle-of-attack and sideslip vanes (Table XI s18-s19)."""
+"""Angle-of-attack and sideslip vanes (the paper's Table XI)."""
 
 import math
 from types import MappingProxyType

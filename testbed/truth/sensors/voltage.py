@@ -1,4 +1,4 @@
-"""Motor voltage sensor (Table XI s20)."""
+"""Motor voltage sensor (the paper's Table XI)."""
 
 from types import MappingProxyType
 

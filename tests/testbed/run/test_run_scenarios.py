@@ -47,7 +47,8 @@ def runs(results_root: Path) -> dict[str, tuple[Path, dict]]:
 def test_the_papers_experiment(runs: dict[str, tuple[Path, dict]]) -> None:
     folder, s = runs["prop_blade"]
     assert s["onset_s"] == 31.5 and s["duration_s"] == 40.0
-    prop = s["propeller_residual"]
+    prop = s["highlight"]["residual"]
+    assert s["highlight"]["label"] == "Sec. V-C propeller residual"
     r = next(x for x in s["residuals"] if x["id"] == prop)
     assert {"c95", "c96", "s22"} <= set(r["sensitive_to"])
     # inside its band before the onset, out of it within 5 s after

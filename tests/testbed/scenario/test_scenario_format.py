@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from fdi.errors import ScenarioError
+from testbed.errors import ScenarioError
 from testbed.scenario import (
     Cusum,
     Persistence,

@@ -7,8 +7,8 @@ from dataclasses import replace
 import pytest
 from truth_flights import CRUISE_TURNS, DAMAGE, DAMAGE_ONSET, fly, segment_config
 
-from fdi.errors import ScenarioError
 from fdi.yamlio import load_yaml
+from testbed.errors import ScenarioError
 from testbed.truth import (
     Command,
     FaultSpec,

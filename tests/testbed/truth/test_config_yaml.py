@@ -7,8 +7,8 @@ import textwrap
 
 import pytest
 
-from fdi.errors import ScenarioError
 from fdi.yamlio import parse_yaml
+from testbed.errors import ScenarioError
 from testbed.truth import TruthConfig, parse_truth_config
 from testbed.truth.config import Command, InitialState
 

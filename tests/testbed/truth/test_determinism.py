@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from truth_flights import fly
 
-from fdi.errors import SimulationError
+from testbed.errors import SimulationError
 from testbed.truth import FaultSpec, Profile, TruthConfig, Turbulence, Wind, check_truth_model
 from testbed.truth.check import compare_logs
 

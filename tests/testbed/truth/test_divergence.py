@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from truth_flights import fly
 
-from fdi.errors import SimulationError
+from testbed.errors import SimulationError
 from testbed.truth import FaultSpec, InitialState, TruthConfig, TruthModel
 
 LOW = InitialState(altitude=30.0)

@@ -8,7 +8,7 @@ import matplotlib
 import numpy as np
 import pytest
 
-from fdi.errors import SimulationError
+from testbed.errors import SimulationError
 from testbed.truth import FlightLog, TruthConfig, TruthModel
 from testbed.truth.channels import COMMAND_CHANNELS, INPUT_CHANNELS, SENSOR_CHANNELS, TRUTH_CHANNELS
 

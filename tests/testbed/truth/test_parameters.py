@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from fdi.errors import SimulationError
+from testbed.errors import SimulationError
 from testbed.truth.parameters import load_parameters
 
 

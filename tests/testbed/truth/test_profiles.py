@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from fdi.errors import ScenarioError
+from testbed.errors import ScenarioError
 from testbed.truth import Profile
 
 t = np.arange(0, 20.0, 0.5)

@@ -104,7 +104,7 @@ def test_gps_has_its_own_error_terms() -> None:
 
 
 def test_sensor_config_is_validated() -> None:
-    from fdi.errors import ScenarioError
+    from testbed.errors import ScenarioError
 
     with pytest.raises(ScenarioError, match=r"unknown sensor 'gpss'.*did you mean 'gps'"):
         SensorSpec("gpss", 5.0, ())
