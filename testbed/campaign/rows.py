@@ -2,9 +2,9 @@
 
 :func:`run_one` is the worker task. It draws the run (:meth:`Campaign.draw`), flies it,
 evaluates the worker's bank with the parameter errors of the run's FDI unit, and scores it
-with the pipeline's own steps (:func:`testbed.run.detection.detect`,
-:func:`testbed.run.isolation.isolate`, :meth:`testbed.run.RunResult.verdict`) against that
-unit's calibration. Besides the scores at the calibrated thresholds, the row keeps each
+with the pipeline's own scoring path (:func:`testbed.run.pipeline.score_flight`: detection,
+isolation with the direction check, :meth:`testbed.run.RunResult.verdict`) against that
+unit's calibration, so a campaign run and a single run of the same flight agree. Besides the scores at the calibrated thresholds, the row keeps each
 residual's critical threshold multipliers (:mod:`testbed.campaign.critical`) so that the
 ROC can be recomputed at any multiplier from the rows alone.
 
@@ -25,9 +25,7 @@ from typing import Any, Literal, get_args
 
 from testbed.run import RunResult
 from testbed.run.calibration import Calibration, fly
-from testbed.run.isolation import isolate
-from testbed.run.pipeline import evaluate_and_detect
-from testbed.run.sensitivity import first_responders
+from testbed.run.pipeline import score_flight
 from testbed.scenario import Scenario
 
 from .config import Campaign, Group, RunDraw
@@ -165,15 +163,12 @@ def failed_row(campaign: Campaign, group: Group, index: int, status: Status, rea
 
 
 def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Calibration) -> Row:
-    fdi = result.fdi
     log = result.log
     assert log is not None
     policy = scenario.fdi.thresholds
-    evaluate_and_detect(result, fdi, calibration, scenario, log)
-    det, ratios = result.detection, result.ratios
-    first = first_responders(calibration.sensitivity)
-    iso = isolate({d.name: d.first_alarm for d in det.residuals}, result.hypotheses, fdi.sensitivity, first)
-    result.isolation = iso
+    score_flight(result, calibration)
+    det, ratios, iso = result.detection, result.ratios, result.isolation
+    assert det is not None and iso is not None
     pre, post = critical_multipliers(
         log.time, ratios, policy.filter, live_from=policy.live_from, onset=scenario.onset
     )

@@ -2,8 +2,10 @@
 
 The scenario is flown without its faults with ``calibration_flights`` seeds derived from the
 root seed (``SeedSequence(root).spawn``), and the residual bank (same FDI unit: same
-perturbed parameters) is evaluated on each. Per residual ``i`` of a bank of ``m``, over the
-pooled samples after the settling window:
+perturbed parameters) is evaluated on each (:func:`calibration_flight`). One rule,
+:func:`calibrate_from`, turns any unit's flights into thresholds, whether a single run
+flew them in this process or a campaign on a cluster. Per residual ``i`` of a bank of
+``m``, over the pooled samples after the settling window:
 
     mean_i, std_i                     of r_i
     z_i = (r_i - mean_i) / std_i      normalised residual
@@ -16,8 +18,8 @@ gets an infinite threshold and never alarms.
 
 References
 ----------
-REFERENCE.md, "FDI evaluation metrics"; M. Basseville and I. Nikiforov, *Detection of
-Abrupt Changes*, 1993 (CUSUM).
+M. Basseville and I. Nikiforov, *Detection of Abrupt Changes: Theory and Application*,
+Prentice Hall, 1993 (CUSUM, the false-alarm budget of a bank of tests).
 """
 
 from __future__ import annotations
@@ -25,7 +27,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -112,11 +114,45 @@ class Calibration:
         )
 
 
+#: Below this share of completed calibration flights, calibration stops.
+MIN_COMPLETED_SHARE = 0.5
+
+
+@dataclass(frozen=True)
+class CalibrationFlight:
+    """A fault-free calibration flight's conditioned residuals (or why it failed).
+
+    ``unit`` and ``index`` say which FDI unit it calibrates and where it stands in that
+    unit's flight order (a campaign has several units; a single run has unit 0).
+    """
+
+    index: int
+    flight_seed: int
+    time: np.ndarray | None
+    residuals: dict[str, np.ndarray] | None
+    failure: str | None = None
+    unit: int = 0
+
+
 def fly(scenario: Scenario, seed: int) -> FlightLog:
     """Fly the scenario's truth configuration with one seed."""
     with TruthModel(scenario.truth) as model:
         model.reset(seed=seed)
         return model.run()
+
+
+def calibration_flight(
+    scenario: Scenario, fdi: FdiSetup, seed: int, *, index: int = 0, unit: int = 0
+) -> tuple[CalibrationFlight, FlightLog]:
+    """Fly ``scenario`` without its faults and condition the bank's residuals on it.
+
+    Returns the flight's record (what :func:`calibrate_from` pools) and its log.
+    """
+    log = fly(scenario.fault_free(), seed)
+    if log.diverged:
+        return CalibrationFlight(index, int(seed), None, None, f"flight {log.divergence}", unit), log
+    residuals = fdi.conditioned(fdi.evaluate(log), log.time, scenario.fdi.thresholds)
+    return CalibrationFlight(index, int(seed), np.asarray(log.time), residuals, None, unit), log
 
 
 def drift_ratio(flights: Sequence[np.ndarray], baseline: np.ndarray) -> float:
@@ -180,6 +216,62 @@ def thresholds(
     return level, out
 
 
+def calibrate_from(
+    flights: Sequence[CalibrationFlight], policy: ThresholdPolicy, *, key: str = ""
+) -> Calibration:
+    """Thresholds of one FDI unit from its calibration flights: the one calibration rule,
+    used by single runs and campaigns alike (a campaign only decides where flights fly).
+
+    Flights are pooled in ``index`` order; flights that failed are left out.
+
+    Raises
+    ------
+    SimulationError
+        When fewer than half of the flights completed (the fault-free scenario is not
+        flyable as configured).
+    """
+    t0 = time.perf_counter()
+    done = sorted((f for f in flights if f.failure is None), key=lambda f: f.index)
+    if not flights or len(done) < max(1, MIN_COMPLETED_SHARE * len(flights)):
+        reasons = "; ".join(f"{f.index}: {f.failure}" for f in flights if f.failure)
+        raise SimulationError(
+            f"only {len(done)} of {len(flights)} calibration flights completed ({reasons}): the fault-free "
+            "scenario is not flyable as configured"
+        )
+    assert done[0].residuals is not None
+    names = list(done[0].residuals)
+    pooled: dict[str, list[np.ndarray]] = {n: [] for n in names}
+    after: dict[str, list[np.ndarray]] = {n: [] for n in names}
+    tare = None
+    for f in done:
+        assert f.time is not None and f.residuals is not None
+        live = f.time >= policy.live_from
+        settled = f.time >= policy.settling
+        tare = f.time[settled] < policy.live_from
+        for n in names:
+            pooled[n].append(f.residuals[n][live])
+            after[n].append(f.residuals[n][settled])
+    assert tare is not None
+    drift = {n: drift_ratio(after[n], tare) for n in names}
+    level, table = thresholds({n: np.concatenate(v) for n, v in pooled.items()}, policy, drift)
+    in_sample = dict.fromkeys(names, 0)
+    for f in done:
+        assert f.time is not None and f.residuals is not None
+        for n in names:
+            c = table[n]
+            u = exceedance_ratio(f.residuals[n], c.mean, c.std, c.threshold)
+            alarm, _ = filtered_alarm(u, f.time, policy.filter, policy.live_from)
+            in_sample[n] += len(rising_edges(alarm))
+    return Calibration(
+        key=key,
+        level=level,
+        seeds=tuple(f.flight_seed for f in done),
+        residuals=table,
+        in_sample_alarms=in_sample,
+        seconds=round(time.perf_counter() - t0, 3),
+    )
+
+
 def calibrate(
     scenario: Scenario,
     fdi: FdiSetup,
@@ -187,59 +279,31 @@ def calibrate(
     *,
     key: str = "",
     progress: Progress | None = None,
-) -> tuple[Calibration, list[FlightLog]]:
-    """Fly the fault-free scenario with each seed and calibrate the thresholds.
+) -> tuple[Calibration, FlightLog]:
+    """Fly the fault-free scenario with each seed (in this process) and calibrate.
 
-    Returns the calibration and the calibration flight logs (for the sensitivity step).
+    Returns the calibration and the log of the first completed flight (on which the fault
+    sensitivity is emulated).
 
     Raises
     ------
     SimulationError
-        If a calibration flight diverges (the scenario is not flyable without faults).
+        If fewer than half of the calibration flights complete.
     """
     t0 = time.perf_counter()
-    policy = scenario.fdi.thresholds
-    healthy = scenario.fault_free()
-    pooled: dict[str, list[np.ndarray]] = {n: [] for n in fdi.names}
-    after: dict[str, list[np.ndarray]] = {n: [] for n in fdi.names}
-    runs = []
-    logs = []
-    tare = None
+    flights = []
+    first: FlightLog | None = None
     for i, seed in enumerate(seeds):
         t1 = time.perf_counter()
-        log = fly(healthy, seed)
-        if log.diverged:
-            raise SimulationError(f"calibration flight {i + 1} (seed {seed}) {log.divergence}")
-        residuals = fdi.conditioned(fdi.evaluate(log), log.time, policy)
-        live = log.time >= policy.live_from
-        settled = log.time >= policy.settling
-        tare = log.time[settled] < policy.live_from
-        for n in fdi.names:
-            pooled[n].append(residuals[n][live])
-            after[n].append(residuals[n][settled])
-        runs.append((log.time, residuals))
-        logs.append(log)
+        flight, log = calibration_flight(scenario, fdi, seed, index=i)
+        flights.append(flight)
+        if flight.failure is None and first is None:
+            first = log
         if progress:
+            what = f"{log.time[-1]:.0f} s flown and evaluated" if flight.failure is None else flight.failure
             progress(
-                f"calibration flight {i + 1}/{len(seeds)} (seed {seed}): {log.time[-1]:.0f} s flown and "
-                f"evaluated in {time.perf_counter() - t1:.2f} s"
+                f"calibration flight {i + 1}/{len(seeds)} (seed {seed}): {what} in {time.perf_counter() - t1:.2f} s"
             )
-    assert tare is not None
-    drift = {n: drift_ratio(after[n], tare) for n in fdi.names}
-    level, table = thresholds({n: np.concatenate(v) for n, v in pooled.items()}, policy, drift)
-    in_sample = dict.fromkeys(fdi.names, 0)
-    for t, residuals in runs:
-        for n in fdi.names:
-            c = table[n]
-            u = exceedance_ratio(residuals[n], c.mean, c.std, c.threshold)
-            alarm, _ = filtered_alarm(u, t, policy.filter, policy.live_from)
-            in_sample[n] += len(rising_edges(alarm))
-    cal = Calibration(
-        key=key,
-        level=level,
-        seeds=tuple(int(s) for s in seeds),
-        residuals=table,
-        in_sample_alarms=in_sample,
-        seconds=round(time.perf_counter() - t0, 3),
-    )
-    return cal, logs
+    cal = calibrate_from(flights, scenario.fdi.thresholds, key=key)
+    assert first is not None
+    return replace(cal, seconds=round(time.perf_counter() - t0, 3)), first

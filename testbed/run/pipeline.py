@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -136,9 +136,7 @@ def observed_signs(
 def calibration_for(
     scenario: Scenario, fdi: FdiSetup, seeds: tuple[int, ...], results: Path, progress: Progress | None
 ) -> Calibration:
-    key = scenario.calibration_key(
-        fdi.model_hash, fdi.bank_hash(), binding_digest(scenario.model), code_version()
-    )
+    key = scenario.calibration_key(fdi.model_hash, fdi.bank_hash(), binding_digest(scenario.model), code_version())
     path = cache_dir(results) / f"{scenario.name}-{key}.json"
     data = read_json(path)
     if data is not None and data.get("key") == key:
@@ -149,19 +147,9 @@ def calibration_for(
     if progress:
         progress(f"calibration: {len(seeds)} fault-free flights (key {key})")
     banks = prebuild(fdi)
-    cal, logs = calibrate(scenario, fdi, seeds, key=key, progress=progress)
-    sens = emulate(
-        fdi, logs[0], cal, settling=scenario.fdi.thresholds.live_from, banks=banks, progress=progress
-    )
-    cal = Calibration(
-        key=cal.key,
-        level=cal.level,
-        seeds=cal.seeds,
-        residuals=cal.residuals,
-        in_sample_alarms=cal.in_sample_alarms,
-        seconds=cal.seconds,
-        sensitivity=sens,
-    )
+    cal, first = calibrate(scenario, fdi, seeds, key=key, progress=progress)
+    sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
+    cal = replace(cal, sensitivity=sens)
     write_json_atomic(path, cal.to_json())
     return cal
 
@@ -183,6 +171,30 @@ def evaluate_and_detect(result: RunResult, fdi: Any, cal: Calibration, scenario:
     )
 
 
+def score_flight(result: RunResult, cal: Calibration) -> None:
+    """Residuals, detection and isolation of ``result.log`` against ``cal``: the one scoring
+    path of single runs and campaign runs.
+
+    Isolation uses the numerical fault sensitivity of the calibration: the first
+    responders of each hypothesis and the direction in which they moved.
+    """
+    fdi, scenario, log = result.fdi, result.scenario, result.log
+    assert log is not None
+    evaluate_and_detect(result, fdi, cal, scenario, log)
+    det = result.detection
+    assert det is not None
+    first = first_responders(cal.sensitivity)
+    observed = observed_signs(log.time, result.residuals, cal, det)
+    ways = one_way(fdi)
+    result.isolation = isolate(
+        {d.name: d.first_alarm for d in det.residuals},
+        result.hypotheses,
+        fdi.sensitivity,
+        first,
+        lambda h: direction_consistent(h, cal.sensitivity, observed, ways),
+    )
+
+
 def run_scenario(
     scenario: Scenario,
     *,
@@ -192,8 +204,8 @@ def run_scenario(
 ) -> RunResult:
     """Calibrate (or reuse the cached calibration), fly the scenario and score it.
 
-    A flight that diverges gives a result with ``failure`` set (no scores); a calibration
-    flight that diverges raises :class:`~fdi.errors.SimulationError`.
+    A flight that diverges gives a result with ``failure`` set (no scores); when fewer than
+    half of the calibration flights complete, :class:`~testbed.errors.SimulationError`.
     """
     t0 = time.perf_counter()
     if seed is not None:
@@ -219,17 +231,7 @@ def run_scenario(
         result.failure = f"flight {log.divergence}"
         result.timings = {"setup": t1 - t0, "calibration": t2 - t1, "flight": t3 - t2, "total": t3 - t0}
         return result
-    evaluate_and_detect(result, fdi, cal, scenario, log)
-    det = result.detection
-    first = first_responders(cal.sensitivity)
-    observed = observed_signs(log.time, result.residuals, cal, det)
-    result.isolation = isolate(
-        {d.name: d.first_alarm for d in det.residuals},
-        hyps,
-        fdi.sensitivity,
-        first,
-        lambda h: direction_consistent(h, cal.sensitivity, observed, one_way(fdi)),
-    )
+    score_flight(result, cal)
     t4 = time.perf_counter()
     result.timings = {
         "setup": t1 - t0,
@@ -243,4 +245,4 @@ def run_scenario(
     return result
 
 
-__all__ = ["RunResult", "run_scenario"]
+__all__ = ["RunResult", "run_scenario", "score_flight"]

@@ -27,6 +27,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 
 import numpy as np
 
+from testbed.scenario import ThresholdPolicy
 from testbed.truth import FlightLog
 
 from .bank import FdiSetup
@@ -97,16 +98,19 @@ def emulate(
     fdi: FdiSetup,
     log: FlightLog,
     cal: Calibration,
+    policy: ThresholdPolicy,
     *,
-    settling: float,
     banks: Mapping[str, Future] | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> dict[str, dict[str, float]]:
     """Hypothesis name -> residual -> response (threshold units) of the emulated fault.
 
-    ``banks`` may hold the parameter-fault banks already being built (:func:`prebuild`).
+    The one fault-sensitivity entry point of single runs and campaigns: each fault starts
+    where detection starts (``policy.live_from``), on a fault-free calibration flight of
+    the FDI unit. ``banks`` may hold the parameter-fault banks already being built
+    (:func:`prebuild`).
     """
-    live = log.time >= settling
+    live = log.time >= policy.live_from
     base = fdi.evaluate(log)
     healthy = base.residuals
     inputs = set(fdi.bank.inputs)
