@@ -36,19 +36,24 @@ CONFIG: dict[str, Any] = {"extra": "forbid"}
 
 
 class FieldError(ScenarioError):
-    """A field of a configuration dataclass violates its declared rule.
+    """A field of a configuration dataclass violates a rule.
 
-    ``field`` names the offending field, so a file loader can point at its line.
+    ``path`` locates the offending value inside the dataclass (a field name, or a field
+    then indices and keys such as ``("faults", 2, "start")``), so a file loader can point
+    at its line; ``reason`` says what is wrong.
     """
 
-    def __init__(
-        self, owner: str, field: str, reason: str, error: type[ScenarioError] = ScenarioError
-    ) -> None:
+    def __init__(self, owner: str, path: str | tuple[str | int, ...], reason: str) -> None:
         self.owner = owner
-        self.field = field
+        self.path: tuple[str | int, ...] = (path,) if isinstance(path, str) else tuple(path)
         self.reason = reason
-        self.error = error
-        super().__init__(f"{owner}.{field}: {reason}")
+        where = "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in self.path)
+        super().__init__(f"{owner}{where}: {reason}")
+
+
+def fail(obj: Any, path: str | tuple[str | int, ...], reason: str) -> FieldError:
+    """A :class:`FieldError` of ``obj`` (a dataclass instance) at ``path``; raise it."""
+    return FieldError(type(obj).__name__, path, reason)
 
 
 @dataclass(frozen=True)
@@ -155,7 +160,7 @@ def _scalar_problem(value: Any, hint: Any) -> str | None:
     return None
 
 
-def check_fields(obj: Any, error: type[ScenarioError] = ScenarioError) -> None:
+def check_fields(obj: Any) -> None:
     """Check every field of a dataclass instance against its annotation.
 
     Scalar types (bool, int, float, str, literals, optionals of those) and the bounds of a
@@ -174,4 +179,4 @@ def check_fields(obj: Any, error: type[ScenarioError] = ScenarioError) -> None:
                     if problem:
                         break
         if problem:
-            raise FieldError(owner, name, problem, error)
+            raise FieldError(owner, name, problem)

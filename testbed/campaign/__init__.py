@@ -2,9 +2,9 @@
 
 Pipeline (one module per step)::
 
-    parse.load_campaign     campaign YAML -> Campaign (base scenario + dispersions, root seed)
-    config.Campaign.draw    run i of a group -> RunDraw (SeedSequence(root).spawn: dispersions,
-                            flight seed, FDI parameter seed) -> Scenario
+    testbed.config.load_campaign   campaign YAML -> Campaign (base scenario + dispersions, root
+                                   seed); Campaign.draw: run i of a group -> RunDraw
+                                   (SeedSequence(root).spawn) -> Scenario
     setup.worker_setup      per worker process: the base residual bank, built once
     calibration             dispersed fault-free flights -> one Calibration for the campaign
     rows.run_one            fly, evaluate, detect, isolate one run -> Row (+ critical multipliers)
@@ -16,8 +16,19 @@ Pipeline (one module per step)::
     runner.run_campaign     all of the above -> CampaignResult
 """
 
-from .config import Campaign, CampaignError, Choice, ExecutorConfig, FaultFamily, Fixed, RunDraw, Uniform
-from .parse import campaign_from_text, load_campaign
+from testbed.config.campaign import (
+    Campaign,
+    Choice,
+    ExecutorConfig,
+    FaultFamily,
+    Fixed,
+    RunDraw,
+    Uniform,
+    campaign_from_text,
+    load_campaign,
+)
+from testbed.errors import CampaignError
+
 from .rows import Row
 from .runner import CampaignResult, rebuild, run_campaign
 from .stats import campaign_summary, format_summary

@@ -20,11 +20,11 @@ from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
 
+from testbed.config.campaign import Campaign, FdiUnit
 from testbed.run import calibration as pipeline
 from testbed.run.calibration import Calibration, CalibrationFlight, calibrate_from, fly
 from testbed.run.sensitivity import emulate
 
-from .config import Campaign, FdiUnit
 from .setup import worker_setup
 
 

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from .config import CampaignError
+from testbed.errors import CampaignError
 
 SUMMARY = "summary.json"
 

@@ -30,7 +30,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from testbed.scenario import Cusum, Persistence, TemporalFilter
+from testbed.config import Cusum, Persistence, TemporalFilter
 
 #: Geometric search grid for CUSUM (coarse pass) and the points of the refining pass.
 CUSUM_RANGE = (1e-2, 1e3)

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 from multiprocessing import get_context
 from typing import Any, Protocol
 
-from .config import ExecutorConfig
+from testbed.config.campaign import ExecutorConfig
 
 #: Seconds between checks of a worker that its parent process is still alive.
 PARENT_POLL = 0.5

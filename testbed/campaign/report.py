@@ -17,7 +17,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from .config import FaultFamily, family_from_dict
+from testbed.config.campaign import FaultFamily, family_from_dict
+
 from .rows import Row
 
 PLOTS = ("roc.png", "delay_ecdf.png", "detection_vs_magnitude.png", "confusion.png")

@@ -23,12 +23,12 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, fields
 from typing import Any, Literal, get_args
 
+from testbed.config import Scenario
+from testbed.config.campaign import Campaign, Group, RunDraw
 from testbed.run import RunResult
 from testbed.run.calibration import Calibration, fly
 from testbed.run.pipeline import score_flight
-from testbed.scenario import Scenario
 
-from .config import Campaign, Group, RunDraw
 from .critical import critical_multipliers
 from .setup import worker_setup
 

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from testbed.config.binding import binding_digest
+from testbed.config.campaign import Campaign, ExecutorConfig, run_id
 from testbed.errors import SimulationError
 from testbed.run.cache import code_version, read_json, write_json_atomic
 from testbed.run.calibration import Calibration
@@ -33,7 +34,6 @@ from .calibration import (
     sensitivity_task,
     with_sensitivity,
 )
-from .config import Campaign, ExecutorConfig, run_id
 from .execute import Crashed, Engine, make_engine
 from .rows import Row, RunOutcome, failed_row, run_one
 from .stats import campaign_summary, format_summary
@@ -41,7 +41,14 @@ from .store import CALIBRATION_FILE, CampaignFolder
 
 SUMMARY_FILE = "summary.json"
 #: Campaign modules whose code shapes a row (a change invalidates stored rows).
-ROW_MODULES = ("config.py", "setup.py", "calibration.py", "critical.py", "rows.py")
+ROW_MODULES = (
+    "campaign/setup.py",
+    "campaign/calibration.py",
+    "campaign/critical.py",
+    "campaign/rows.py",
+    "config/campaign.py",
+    "config/dispersion.py",
+)
 
 Log = Callable[[str], None]
 
@@ -49,7 +56,7 @@ Log = Callable[[str], None]
 def campaign_code_version() -> str:
     """The pipeline's code version plus the campaign modules that shape a row."""
     h = hashlib.sha256(code_version().encode())
-    here = Path(__file__).resolve().parent
+    here = Path(__file__).resolve().parents[1]  # the testbed package
     for name in ROW_MODULES:
         h.update((here / name).read_bytes())
     return h.hexdigest()[:16]

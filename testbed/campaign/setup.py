@@ -14,11 +14,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from fdi.numeric import ResidualBank
+from testbed.config import Scenario
+from testbed.config.campaign import Campaign
 from testbed.run.bank import FdiSetup, build_fdi, fdi_parameters
 from testbed.run.isolation import Hypothesis, hypotheses
-from testbed.scenario import Scenario
-
-from .config import Campaign
 
 
 @dataclass

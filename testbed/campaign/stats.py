@@ -37,7 +37,8 @@ from typing import Any
 import numpy as np
 from scipy.stats import chi2, norm
 
-from .config import FaultFamily, dispersion_bins, dispersion_from_dict, family_from_dict
+from testbed.config.campaign import FaultFamily, dispersion_bins, dispersion_from_dict, family_from_dict
+
 from .rows import Row
 
 NO_ALARM = "(no alarm)"

@@ -27,10 +27,11 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+from testbed.config.campaign import Campaign, run_id
+from testbed.errors import CampaignError
 from testbed.run.cache import read_json, write_json_atomic
 from testbed.run.calibration import Calibration
 
-from .config import Campaign, CampaignError, run_id
 from .rows import Row, RunOutcome
 
 CAMPAIGN_FILE = "campaign.json"

@@ -43,12 +43,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 def _screening_flight(path: Path, seed: int, duration: float):
     import numpy as np
 
-    from fdi.yamlio import load_yaml
+    from testbed.config import load_truth_scenario
     from testbed.errors import ScenarioError
-    from testbed.truth import TruthModel, parse_truth_config
+    from testbed.truth import TruthModel
 
-    doc = load_yaml(path, error=ScenarioError)
-    config = parse_truth_config(doc, aircraft=str(doc.data.get("aircraft", "skywalker2013")))
+    config = load_truth_scenario(path).truth
     with TruthModel(config) as model:
         model.reset(seed=seed)
         log = model.run(until=duration)

@@ -74,11 +74,11 @@ def run(args: argparse.Namespace) -> int:
 
 def _scenario(args: argparse.Namespace) -> int:
     from fdi.numeric.export import export_c
+    from testbed.config import load_scenario
     from testbed.errors import ScenarioError
     from testbed.run.bank import build_fdi, seed_streams
     from testbed.run.export import export_detector
     from testbed.run.pipeline import calibration_for
-    from testbed.scenario import load_scenario
 
     if args.model is not None:
         raise ScenarioError("give either MODEL or --scenario, not both (the scenario names its model)")

@@ -6,12 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from fdi.errors import did_you_mean
-from fdi.yamlio import check_mapping, load_yaml
 from testbed.errors import ScenarioError
-
-#: Top-level keys of a scenario file (the ``fdi`` part is not used here).
-SCENARIO_KEYS = ("name", "description", "seed", "aircraft", "model", "flight", "sensors", "faults", "fdi")
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -32,39 +27,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _aircraft(doc, value) -> str:
-    from testbed.truth.parameters import AIRCRAFT_ROOT, DEFAULT_AIRCRAFT
-
-    if value is None:
-        return DEFAULT_AIRCRAFT
-    if not isinstance(value, str):
-        raise doc.fail(ScenarioError, ("aircraft",), f"expected an aircraft name, got {value!r}")
-    name = Path(value).name
-    known = sorted(p.name for p in AIRCRAFT_ROOT.iterdir() if (p / f"{p.name}.xml").is_file())
-    if name not in known:
-        raise doc.fail(ScenarioError, ("aircraft",), f"unknown aircraft '{value}'{did_you_mean(name, known)}")
-    return name
-
-
 def run(args: argparse.Namespace) -> int:
-    from testbed.truth import TruthModel, parse_truth_config
+    from testbed.config import load_truth_scenario
+    from testbed.truth import TruthModel
     from testbed.truth.tracking import tracking_stats
 
-    doc = load_yaml(args.scenario, error=ScenarioError)
-    top = check_mapping(doc, doc.data, (), allowed=SCENARIO_KEYS, required=("flight",), error=ScenarioError)
-    seed = args.seed
-    if seed is None:
-        seed = top.get("seed", 0)
-        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-            raise doc.fail(ScenarioError, ("seed",), f"expected a non-negative integer, got {seed!r}")
-    elif seed < 0:
-        raise ScenarioError(f"--seed must be >= 0, got {seed}")
-    config = parse_truth_config(doc, aircraft=_aircraft(doc, top.get("aircraft")))
+    if args.seed is not None and args.seed < 0:
+        raise ScenarioError(f"--seed must be >= 0, got {args.seed}")
+    plan = load_truth_scenario(args.scenario)
+    seed = plan.seed if args.seed is None else args.seed
+    config = plan.truth
     with TruthModel(config) as model:
         model.reset(seed=seed)
         log = model.run()
     stats = tracking_stats(log)
-    name = top.get("name", args.scenario.stem)
+    name = plan.name
     print(f"scenario {name}")
     print(log.summary())
     print(stats)

@@ -29,9 +29,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from testbed.config import load_scenario
     from testbed.errors import ScenarioError
     from testbed.run import human_summary, run_scenario, summary, write_results
-    from testbed.scenario import load_scenario
 
     t0 = time.perf_counter()
     if args.seed is not None and args.seed < 0:

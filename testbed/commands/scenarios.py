@@ -15,18 +15,27 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "scenarios",
         help="list the shipped scenarios and what each tests",
         description="List scenarios/*.yaml with their faults and descriptions; --schema prints the "
-        "JSON Schema of the scenario format.",
+        "JSON Schema (draft 2020-12) of the scenario, campaign or binding file format, generated from "
+        "the dataclasses the files are validated against.",
     )
-    p.add_argument("--schema", action="store_true", help="print the scenario JSON Schema")
+    p.add_argument(
+        "--schema",
+        nargs="?",
+        const="scenario",
+        default=None,
+        choices=("scenario", "campaign", "binding"),
+        help="print a file format's JSON Schema (default: scenario)",
+    )
     p.add_argument("--dir", type=Path, default=SCENARIO_DIR, help="scenario folder")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from testbed.scenario import load_scenario, scenario_schema
+    from testbed.config import load_scenario
+    from testbed.config.schema import schema
 
     if args.schema:
-        print(json.dumps(scenario_schema(), indent=1))
+        print(json.dumps(schema(args.schema), indent=1))
         return 0
     files = sorted(args.dir.glob("*.yaml"))
     for f in files:

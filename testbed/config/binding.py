@@ -25,11 +25,10 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
 
 from fdi.errors import did_you_mean
-from fdi.yamlio import load_yaml
 from testbed.errors import ScenarioError
 from testbed.fields import CONFIG, Spec, check_fields
 
-from .loader import build
+from .loader import build, read_document
 
 if TYPE_CHECKING:  # pragma: no cover
     from fdi.model import StructuralModel
@@ -319,7 +318,7 @@ def binding_digest(model_file: Path) -> str:
 
 def parse_binding(path: Path) -> ModelBinding:
     """Parse a binding file (no model check; see :func:`load_binding`)."""
-    doc = load_yaml(path, error=ScenarioError)
+    doc = read_document(path, "binding")
     b = build(ModelBinding, doc)
     object.__setattr__(b, "source", str(path))  # provenance, not content (init=False)
     return b

@@ -26,10 +26,11 @@ import types
 import typing
 from collections.abc import Callable, Mapping
 from functools import cache
+from pathlib import Path
 from typing import Any, Literal, TypeVar, Union, get_args, get_origin
 
 from fdi.errors import did_you_mean
-from fdi.yamlio import KeyPath, YamlDoc
+from fdi.yamlio import KeyPath, YamlDoc, load_yaml
 from testbed.errors import ScenarioError
 from testbed.fields import FieldError
 
@@ -54,11 +55,66 @@ _EXPECTED = {
 }
 
 
+def shorthand(fn: Callable[[Any], Any], input_type: Any = None) -> Any:
+    """Annotation metadata: ``fn`` rewrites a file's short form (``turbulence: light``) into
+    the dataclass's full form before validation; ``input_type`` is what the JSON Schema shows
+    (default: the full form). ``fn``'s result leaves JSON, so its lists become tuples (what
+    strict validation of tuple fields accepts) before it is validated."""
+    from pydantic import BeforeValidator
+
+    def full_form(value: Any) -> Any:
+        return _tuples(fn(value))
+
+    if input_type is None:
+        return BeforeValidator(full_form)
+    return BeforeValidator(full_form, json_schema_input_type=input_type)
+
+
+def _tuples(x: Any) -> Any:
+    """Lists as tuples, recursively: what strict validation of tuple fields accepts once a
+    value has left JSON (a short form's rewrite)."""
+    if isinstance(x, list | tuple):
+        return tuple(_tuples(v) for v in x)
+    if isinstance(x, dict):
+        return {k: _tuples(v) for k, v in x.items()}
+    return x
+
+
+@dataclasses.dataclass(frozen=True)
+class SchemaPatch:
+    """Annotation metadata: ``patch`` edits the JSON Schema of the annotated dataclass in place
+    (for short forms a plain type cannot state, such as an optional target). Applied once."""
+
+    patch: Callable[[dict[str, Any]], None]
+
+    def __get_pydantic_json_schema__(self, schema: Any, handler: Any) -> Any:
+        js = handler(schema)
+        target = handler.resolve_ref_schema(js)
+        if not target.get("x-shorthand"):
+            self.patch(target)
+            target["x-shorthand"] = True
+        return js
+
+
 @cache
 def _adapter(cls: Any) -> Any:
     from pydantic import TypeAdapter
 
     return TypeAdapter(cls)
+
+
+def read_document(path: str | Path, what: str, error: type[ScenarioError] = ScenarioError) -> YamlDoc:
+    """Read the YAML file of a ``what`` (``scenario``, ``campaign``...) safely, with its lines.
+
+    Raises
+    ------
+    ScenarioError
+        (or ``error``) A folder, a missing or unreadable file, malformed YAML.
+    """
+    p = Path(path)
+    if p.is_dir():
+        raise error(f"{p}: is a folder, expected a {what} YAML file")
+    return load_yaml(p, error=error)
 
 
 def node(doc: YamlDoc, path: KeyPath) -> Any:
@@ -126,7 +182,7 @@ def build(
     except ValidationError as exc:
         raise _located(doc, path, data, cls, exc, error) from None
     except FieldError as exc:  # raised outside pydantic's reach (a validator calling a constructor)
-        raise doc.fail(error, (*path, exc.field), exc.reason) from None
+        raise doc.fail(error, (*path, *exc.path), exc.reason) from None
 
 
 def _doc_path(data: Any, loc: tuple[Any, ...]) -> tuple[KeyPath, Any]:
@@ -194,6 +250,17 @@ def allowed_keys(cls: Any, path: KeyPath) -> list[str]:
     return keys
 
 
+def _key_literals(cls: Any, path: KeyPath) -> list[str]:
+    """The allowed keys of a mapping whose key type is a literal (``dict[Literal[...], X]``)."""
+    vals: list[str] = []
+    for t in _types_at(cls, path):
+        if get_origin(t) in (dict, Mapping):
+            for k in _unwrap(get_args(t)[0]):
+                if get_origin(k) is Literal:
+                    vals += [str(a) for a in get_args(k)]
+    return vals
+
+
 def _literal_values(cls: Any, path: KeyPath) -> list[str]:
     vals: list[str] = []
     for t in _types_at(cls, path):
@@ -211,6 +278,10 @@ def _message(
     if kind in ("missing", "missing_argument"):
         key = str(rest[-1]) if rest else "?"
         return path, f"missing required key '{key}'"
+    if rest and rest[-1] == "[key]" and path:  # a mapping key outside its allowed names
+        key = str(path[-1])
+        allowed = _key_literals(cls, path[:-1])
+        return path, f"unknown key '{key}'{did_you_mean(key, allowed)}; allowed: {', '.join(allowed)}"
     if kind in ("extra_forbidden", "unexpected_keyword_argument"):
         key = str(err["loc"][-1])
         allowed = allowed_keys(cls, path[:-1] if path and path[-1] == key else path)
@@ -221,7 +292,7 @@ def _message(
     if kind in ("value_error", "assertion_error"):
         exc = ctx.get("error")
         if isinstance(exc, FieldError):
-            return (*path, exc.field), exc.reason
+            return path, exc.reason
         return path, str(exc) if exc is not None else err["msg"]
     if kind == "literal_error":
         allowed = _literal_values(cls, path)
@@ -251,15 +322,20 @@ def _located(
 ) -> ScenarioError:
     problems = []
     for err in exc.errors(include_url=False):
-        rel, (rest, here) = _doc_path(data, tuple(err["loc"]))
+        loc = tuple(err["loc"])
+        raised = (err.get("ctx") or {}).get("error")
+        if isinstance(raised, FieldError):  # the rule names the field (and index) it is about
+            loc = (*loc, *raised.path)
+        rel, (rest, here) = _doc_path(data, loc)
         where, message = _message(err, cls, rel, rest, here)
         full = (*base, *where)
         unknown = err["type"] in ("extra_forbidden", "unexpected_keyword_argument")
-        problems.append((doc.line(full) or 0, not unknown, full, message))
+        problems.append((doc.line(full) or 0, not unknown, -len(full), full, message))
     # the first problem in document order (an inner error before the outer rule it blocks;
-    # on one line, an unknown key before the missing key it was probably meant to be)
-    problems.sort(key=lambda p: p[:2])
-    _, _, where, message = problems[0]
+    # on one line, an unknown key before the missing key it was probably meant to be, then
+    # the deepest: the union member that got furthest says most)
+    problems.sort(key=lambda p: p[:3])
+    *_, where, message = problems[0]
     return doc.fail(error, where, message)  # type: ignore[return-value]
 
 

@@ -23,10 +23,11 @@ from fdi.errors import ModelError, did_you_mean
 from fdi.model import StructuralModel, load_model
 from fdi.resgen import ConditionedSearch, ResidualGenerator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash, unique_names
-from testbed.config import ModelBinding, load_binding
+from testbed.config import ModelBinding, Scenario, ThresholdPolicy, bank_file, load_binding
 from testbed.errors import ScenarioError
-from testbed.scenario import Binding, Scenario, ThresholdPolicy, bank_file, bind
 from testbed.truth.parameters import load_parameters, parameters_path
+
+from .binding import Binding, bind
 
 if TYPE_CHECKING:  # pragma: no cover
     from fdi.numeric import BankResult, ResidualBank

@@ -33,8 +33,8 @@ from typing import Any
 import numpy as np
 from scipy.stats import norm
 
+from testbed.config import Scenario, ThresholdPolicy
 from testbed.errors import SimulationError
-from testbed.scenario import Scenario, ThresholdPolicy
 from testbed.truth import FlightLog, TruthModel
 
 from .bank import FdiSetup

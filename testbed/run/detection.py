@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.signal import lfilter
 
-from testbed.scenario import Cusum, Persistence, TemporalFilter
+from testbed.config import Cusum, Persistence, TemporalFilter
 
 
 def persistence(exceed: np.ndarray, k: int, n: int) -> np.ndarray:

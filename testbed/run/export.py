@@ -22,8 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from fdi.numeric.export import check_c_identifier, write_files
+from testbed.config import Cusum, Persistence, ThresholdPolicy
 from testbed.errors import ScenarioError
-from testbed.scenario import Cusum, Persistence, ThresholdPolicy
 
 from .calibration import Calibration
 

@@ -19,8 +19,8 @@ from typing import Any
 
 import numpy as np
 
+from testbed.config import Scenario
 from testbed.config.binding import binding_digest
-from testbed.scenario import Scenario
 from testbed.truth import FlightLog
 
 from .bank import FdiSetup, build_fdi, seed_streams
@@ -136,7 +136,9 @@ def observed_signs(
 def calibration_for(
     scenario: Scenario, fdi: FdiSetup, seeds: tuple[int, ...], results: Path, progress: Progress | None
 ) -> Calibration:
-    key = scenario.calibration_key(fdi.model_hash, fdi.bank_hash(), binding_digest(scenario.model), code_version())
+    key = scenario.calibration_key(
+        fdi.model_hash, fdi.bank_hash(), binding_digest(scenario.model), code_version()
+    )
     path = cache_dir(results) / f"{scenario.name}-{key}.json"
     data = read_json(path)
     if data is not None and data.get("key") == key:

@@ -27,7 +27,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 
 import numpy as np
 
-from testbed.scenario import ThresholdPolicy
+from testbed.config import ThresholdPolicy
 from testbed.truth import FlightLog
 
 from .bank import FdiSetup

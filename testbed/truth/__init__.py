@@ -3,7 +3,7 @@
 Pipeline (one module per step)::
 
     parameters.yaml --build_aircraft--> JSBSim XML (aircraft, propeller, motor, servos, autopilot)
-    scenario flight/sensors/faults --config_yaml--> TruthConfig (frozen, validated)
+    TruthConfig (frozen, validated; built in Python or by testbed.config from a scenario file)
     TruthConfig --model.TruthModel--> JSBSim frames + events (autopilot refs, fault hooks)
                 --> truth rows --> derived truth, sensors/ (seeded noise), faults/ ground truth
                 --> log.FlightLog (.to_pandas(), .plot())
@@ -12,6 +12,7 @@ Pipeline (one module per step)::
 
 from .check import check_truth_model
 from .config import (
+    FLIGHT_FIELDS,
     Command,
     DivergenceLimits,
     InitialState,
@@ -21,7 +22,6 @@ from .config import (
     Waypoint,
     Wind,
 )
-from .config_yaml import FLIGHT_KEYS, parse_faults, parse_flight, parse_sensors, parse_truth_config
 from .faults import FAULT_KINDS, FaultSpec, Profile
 from .log import Divergence, FaultTrace, FlightLog, Signals, Timings
 from .model import StepResult, TruthModel
@@ -29,7 +29,7 @@ from .sensors import SENSOR_TYPES, ErrorModel, SensorSpec, default_sensor_specs
 
 __all__ = [
     "FAULT_KINDS",
-    "FLIGHT_KEYS",
+    "FLIGHT_FIELDS",
     "SENSOR_TYPES",
     "Command",
     "Divergence",
@@ -52,8 +52,4 @@ __all__ = [
     "Wind",
     "check_truth_model",
     "default_sensor_specs",
-    "parse_faults",
-    "parse_flight",
-    "parse_sensors",
-    "parse_truth_config",
 ]

@@ -1,19 +1,21 @@
 """Frozen, validated configuration of a truth flight.
 
-Everything is SI (m, s, rad, m/s). Build a :class:`TruthConfig` directly in Python or from
-the ``flight``, ``sensors`` and ``faults`` sections of a scenario file with
-:func:`testbed.truth.config_yaml.parse_truth_config`. Invalid values raise
-:class:`~fdi.errors.ScenarioError`.
+Everything is SI (m, s, rad, m/s). Build a :class:`TruthConfig` directly in Python, or let
+:mod:`testbed.config` build it from the ``flight``, ``sensors`` and ``faults`` sections of
+a scenario file; this package knows no file format. Every field declares its bounds and
+unit (:mod:`testbed.fields`) and every dataclass checks them and its cross-field rules when
+built; invalid values raise :class:`~testbed.errors.ScenarioError`.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from typing import Literal, get_args
+from typing import Annotated, Literal, get_args
 
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
+from testbed.fields import CONFIG, Spec, check_fields, fail
 
 from .faults import FaultSpec
 from .parameters import DEFAULT_AIRCRAFT
@@ -32,11 +34,6 @@ TURBULENCE_PRESETS: dict[str, tuple[float, int]] = {
 }
 
 
-def _finite(name: str, x: float) -> None:
-    if not math.isfinite(x):
-        raise ScenarioError(f"{name} must be finite, got {x!r}")
-
-
 @dataclass(frozen=True)
 class InitialState:
     """Start of the warm-up: airborne, wings level, in cruise.
@@ -44,34 +41,30 @@ class InitialState:
     ``lat``/``lon`` default to the parameter file's ``home`` (``lat0``/``lon0``).
     """
 
-    altitude: float = 100.0  #: geometric altitude above MSL [m]
-    airspeed: float = 15.0  #: true airspeed [m/s]
-    heading: float = 0.0  #: [rad]
-    lat: float | None = None  #: geodetic latitude [rad]
-    lon: float | None = None  #: longitude [rad]
+    __pydantic_config__ = CONFIG
+    altitude: Annotated[float, Spec(gt=0, unit="m", doc="geometric altitude above MSL")] = 100.0
+    airspeed: Annotated[float, Spec(ge=8.0, le=35.0, unit="m/s", doc="true airspeed")] = 15.0
+    heading: Annotated[float, Spec(unit="rad")] = 0.0
+    lat: Annotated[
+        float | None, Spec(ge=-math.pi / 2, le=math.pi / 2, unit="rad", doc="geodetic latitude")
+    ] = None
+    lon: Annotated[float | None, Spec(unit="rad", doc="longitude")] = None
 
     def __post_init__(self) -> None:
-        for name in ("altitude", "airspeed", "heading"):
-            _finite(f"initial.{name}", getattr(self, name))
-        if self.altitude <= 0:
-            raise ScenarioError("initial.altitude must be > 0 (the flight starts airborne)")
-        if not 8.0 <= self.airspeed <= 35.0:
-            raise ScenarioError(f"initial.airspeed must be within [8, 35] m/s, got {self.airspeed:g}")
-        if self.lat is not None and abs(self.lat) > math.pi / 2:
-            raise ScenarioError("initial.lat must be within [-pi/2, pi/2] rad")
+        check_fields(self)
 
 
 @dataclass(frozen=True)
 class Wind:
     """Mean wind: velocity of the air mass in NED (towards), m/s."""
 
-    north: float = 0.0
-    east: float = 0.0
-    down: float = 0.0
+    __pydantic_config__ = CONFIG
+    north: Annotated[float, Spec(unit="m/s")] = 0.0
+    east: Annotated[float, Spec(unit="m/s")] = 0.0
+    down: Annotated[float, Spec(unit="m/s")] = 0.0
 
     def __post_init__(self) -> None:
-        for name in ("north", "east", "down"):
-            _finite(f"wind.{name}", getattr(self, name))
+        check_fields(self)
         if math.hypot(self.north, self.east) > 12.0:
             raise ScenarioError("mean wind above 12 m/s is beyond this aircraft's envelope")
 
@@ -85,19 +78,24 @@ class Turbulence:
     override them. At low altitude the intensity follows ``wind_speed_20ft``.
     """
 
+    __pydantic_config__ = CONFIG
     level: TurbulenceLevel = "none"
-    wind_speed_20ft: float | None = None
-    severity: int | None = None
+    wind_speed_20ft: Annotated[
+        float | None, Spec(ge=0, le=30, unit="m/s", doc="Dryden wind speed at 20 ft")
+    ] = None
+    severity: Annotated[int | None, Spec(ge=0, le=7, doc="MIL-F-8785C probability-of-exceedance index")] = (
+        None
+    )
 
     def __post_init__(self) -> None:
         if self.level not in TURBULENCE_LEVELS:
-            raise ScenarioError(
-                f"unknown turbulence level '{self.level}'{did_you_mean(self.level, TURBULENCE_LEVELS)}"
+            raise fail(
+                self,
+                "level",
+                f"unknown turbulence level '{self.level}'{did_you_mean(str(self.level), TURBULENCE_LEVELS)}; "
+                f"allowed: {', '.join(TURBULENCE_LEVELS)}",
             )
-        if self.wind_speed_20ft is not None and not 0 <= self.wind_speed_20ft <= 30:
-            raise ScenarioError("turbulence.wind_speed_20ft must be within [0, 30] m/s")
-        if self.severity is not None and self.severity not in range(8):
-            raise ScenarioError("turbulence.severity must be an integer 0..7")
+        check_fields(self)
 
     @property
     def resolved(self) -> tuple[float, int]:
@@ -118,29 +116,29 @@ class Turbulence:
 class Command:
     """Autopilot references from ``time`` on; ``None`` keeps the previous value."""
 
-    time: float
-    airspeed: float | None = None  #: [m/s]
-    altitude: float | None = None  #: geometric, above MSL [m]
-    heading: float | None = None  #: course over ground [rad]
+    __pydantic_config__ = CONFIG
+    time: Annotated[float, Spec(ge=0, unit="s", doc="log time the command applies from")]
+    airspeed: Annotated[float | None, Spec(ge=10.0, le=30.0, unit="m/s")] = None
+    altitude: Annotated[float | None, Spec(gt=0, unit="m", doc="geometric, above MSL")] = None
+    heading: Annotated[float | None, Spec(unit="rad", doc="course over ground")] = None
 
     def __post_init__(self) -> None:
-        if self.time < 0:
-            raise ScenarioError(f"mission command time must be >= 0, got {self.time:g}")
+        check_fields(self)
         if self.airspeed is None and self.altitude is None and self.heading is None:
             raise ScenarioError("a mission command needs airspeed, altitude or heading")
-        if self.airspeed is not None and not 10.0 <= self.airspeed <= 30.0:
-            raise ScenarioError(f"commanded airspeed must be within [10, 30] m/s, got {self.airspeed:g}")
-        if self.altitude is not None and self.altitude <= 0:
-            raise ScenarioError("commanded altitude must be > 0")
 
 
 @dataclass(frozen=True)
 class Waypoint:
     """A point to fly over, in metres north/east of the home point."""
 
-    north: float
-    east: float
-    altitude: float | None = None
+    __pydantic_config__ = CONFIG
+    north: Annotated[float, Spec(unit="m")]
+    east: Annotated[float, Spec(unit="m")]
+    altitude: Annotated[float | None, Spec(gt=0, unit="m")] = None
+
+    def __post_init__(self) -> None:
+        check_fields(self)
 
 
 @dataclass(frozen=True)
@@ -153,31 +151,55 @@ class Mission:
     ignored; timed airspeed and altitude commands still apply (a waypoint altitude too).
     """
 
+    __pydantic_config__ = CONFIG
     commands: tuple[Command, ...] = ()
     waypoints: tuple[Waypoint, ...] = ()
-    waypoint_start: float = 0.0
-    acceptance_radius: float = 30.0
+    waypoint_start: Annotated[float, Spec(ge=0, unit="s")] = 0.0
+    acceptance_radius: Annotated[float, Spec(gt=0, unit="m")] = 30.0
     loop: bool = True
 
     def __post_init__(self) -> None:
-        times = [c.time for c in self.commands]
-        if times != sorted(times):
-            raise ScenarioError("mission commands must be in time order")
-        if not self.acceptance_radius > 0:
-            raise ScenarioError("mission.acceptance_radius must be > 0")
+        check_fields(self)
+        for i in range(1, len(self.commands)):
+            a, b = self.commands[i - 1].time, self.commands[i].time
+            if b < a:
+                raise fail(
+                    self, ("commands", i, "time"), f"commands must be in time order ({b:g} s after {a:g} s)"
+                )
 
 
 @dataclass(frozen=True)
 class DivergenceLimits:
     """When a flight counts as diverged (the run stops there and says why)."""
 
-    ground_elevation: float = 0.0  #: terrain height [m]; at or below it: ground impact
-    alpha_max: float = 0.4712  #: stall when |alpha| exceeds this ...
-    stall_time: float = 1.0  #: ... for this long [s]
-    airspeed_min: float = 6.0  #: loss of airspeed below this ...
-    airspeed_time: float = 1.0  #: ... for this long [s]
-    phi_max: float = 1.4  #: loss of control beyond this bank [rad]
-    theta_max: float = 1.2  #: ... or this pitch [rad]
+    __pydantic_config__ = CONFIG
+    ground_elevation: Annotated[
+        float, Spec(unit="m", doc="terrain height; at or below it: ground impact")
+    ] = 0.0
+    alpha_max: Annotated[float, Spec(gt=0, unit="rad", doc="stall when |alpha| exceeds this ...")] = 0.4712
+    stall_time: Annotated[float, Spec(gt=0, unit="s", doc="... for this long")] = 1.0
+    airspeed_min: Annotated[float, Spec(gt=0, unit="m/s", doc="loss of airspeed below this ...")] = 6.0
+    airspeed_time: Annotated[float, Spec(gt=0, unit="s", doc="... for this long")] = 1.0
+    phi_max: Annotated[float, Spec(gt=0, unit="rad", doc="loss of control beyond this bank ...")] = 1.4
+    theta_max: Annotated[float, Spec(gt=0, unit="rad", doc="... or this pitch")] = 1.2
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+#: The fields of :class:`TruthConfig` a scenario file gives under ``flight``.
+FLIGHT_FIELDS = (
+    "duration",
+    "dt",
+    "log_rate",
+    "warmup",
+    "raise_on_divergence",
+    "initial",
+    "wind",
+    "turbulence",
+    "mission",
+    "limits",
+)
 
 
 @dataclass(frozen=True)
@@ -201,10 +223,12 @@ class TruthConfig:
         Injected faults, times on the log clock.
     """
 
-    duration: float = 60.0
-    dt: float = 1.0 / 200.0
-    log_rate: float = 100.0
-    warmup: float = 20.0
+    duration: Annotated[float, Spec(gt=0, le=7200, unit="s", doc="logged flight time after the warm-up")] = (
+        60.0
+    )
+    dt: Annotated[float, Spec(ge=1e-4, le=0.02, unit="s", doc="JSBSim frame step")] = 1.0 / 200.0
+    log_rate: Annotated[float, Spec(gt=0, unit="Hz", doc="log sample rate; must divide 1/dt")] = 100.0
+    warmup: Annotated[float, Spec(ge=0, le=600, unit="s", doc="flown before the log starts")] = 20.0
     aircraft: str = DEFAULT_AIRCRAFT
     initial: InitialState = field(default_factory=InitialState)
     wind: Wind = field(default_factory=Wind)
@@ -216,35 +240,32 @@ class TruthConfig:
     raise_on_divergence: bool = False
 
     def __post_init__(self) -> None:
-        if not self.duration > 0:
-            raise ScenarioError(f"duration must be > 0, got {self.duration:g}")
-        if not 1e-4 <= self.dt <= 0.02:
-            raise ScenarioError(f"dt must be within [1e-4, 0.02] s, got {self.dt:g}")
-        if not self.log_rate > 0:
-            raise ScenarioError("log_rate must be > 0")
+        check_fields(self)
         ratio = 1.0 / (self.dt * self.log_rate)
         if round(ratio) < 1 or abs(ratio - round(ratio)) > 1e-9:
-            raise ScenarioError(
-                f"log_rate ({self.log_rate:g} Hz) must divide the frame rate 1/dt ({1 / self.dt:g} Hz)"
-            )
-        if self.warmup < 0:
-            raise ScenarioError("warmup must be >= 0")
+            raise fail(self, "log_rate", f"the log rate must divide the frame rate 1/dt ({1 / self.dt:g} Hz)")
         names = [s.name for s in self.sensors]
         if sorted(names) != sorted(SENSOR_TYPES):
-            raise ScenarioError("sensors must hold every sensor type exactly once")
-        for s in self.sensors:
+            raise fail(self, "sensors", "sensors must hold every sensor type exactly once")
+        for i, s in enumerate(self.sensors):
             if s.rate > self.log_rate + 1e-9:
-                raise ScenarioError(
-                    f"sensor '{s.name}': rate {s.rate:g} Hz exceeds the log rate {self.log_rate:g} Hz"
+                raise fail(
+                    self, ("sensors", i, "rate"), f"{s.rate:g} Hz exceeds the log rate ({self.log_rate:g} Hz)"
                 )
         for i, f in enumerate(self.faults):
             if f.start > self.duration:
-                raise ScenarioError(
-                    f"faults[{i}] ({f.kind}): start {f.start:g} s is after the end of the flight ({self.duration:g} s)"
+                raise fail(
+                    self,
+                    ("faults", i, "start"),
+                    f"onset {f.start:g} s is after the end of the flight ({self.duration:g} s)",
                 )
-        for c in self.mission.commands:
+        for i, c in enumerate(self.mission.commands):
             if c.time > self.duration:
-                raise ScenarioError(f"mission command at {c.time:g} s is after the end of the flight")
+                raise fail(
+                    self,
+                    ("mission", "commands", i, "time"),
+                    f"{c.time:g} s is after the end of the flight ({self.duration:g} s)",
+                )
 
     @property
     def frames_per_sample(self) -> int:

@@ -33,11 +33,12 @@ from fdi.testing.cdriver import driver_source  # noqa: E402
 
 def flight(duration: float, seed: int = 1) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     from fdi.yamlio import load_yaml
+    from testbed.config import truth_scenario
     from testbed.errors import ScenarioError
-    from testbed.truth import TruthModel, parse_truth_config
+    from testbed.truth import TruthModel
 
     doc = load_yaml(ROOT / "scenarios" / "cruise_turns.yaml", error=ScenarioError)
-    config = parse_truth_config(doc, aircraft="skywalker2013")
+    config = truth_scenario(doc).truth
     with TruthModel(config) as model:
         model.reset(seed=seed)
         log = model.run(until=duration)

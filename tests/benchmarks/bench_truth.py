@@ -31,15 +31,16 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 from fdi.yamlio import load_yaml  # noqa: E402
+from testbed.config import truth_scenario  # noqa: E402
 from testbed.errors import ScenarioError  # noqa: E402
-from testbed.truth import FaultSpec, TruthConfig, TruthModel, parse_truth_config  # noqa: E402
+from testbed.truth import FaultSpec, TruthConfig, TruthModel  # noqa: E402
 from testbed.truth.adapter import TURB_MILSPEC, JSBSimAdapter  # noqa: E402
 
 
 def benchmark_config() -> TruthConfig:
     """The cruise_turns scenario with a propeller fault and a sensor bias added."""
     doc = load_yaml(ROOT / "scenarios" / "cruise_turns.yaml", error=ScenarioError)
-    cfg = parse_truth_config(doc)
+    cfg = truth_scenario(doc).truth
     faults = (
         FaultSpec(kind="propeller_damage", target="propeller", start=150.0, magnitude=0.2),
         FaultSpec(kind="sensor_bias", target="a_m_x", start=100.0, magnitude=0.5),

@@ -17,12 +17,12 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import ClassVar
+from typing import Annotated, ClassVar
 
 import numpy as np
 
 from fdi.errors import did_you_mean
-from testbed.errors import ScenarioError
+from testbed.fields import CONFIG, FieldError, Spec, check_fields, fail
 
 from .profiles import Profile
 
@@ -49,16 +49,19 @@ class FaultSpec:
         Optional time [s] at which the fault disappears.
     """
 
+    __pydantic_config__ = CONFIG
     kind: str
     target: str
-    start: float
-    magnitude: float | None = None
+    start: Annotated[float, Spec(ge=0, unit="s", doc="onset on the log clock")]
+    magnitude: Annotated[float | None, Spec(unit="the kind's unit")] = None
     profile: Profile = field(default_factory=Profile)
-    end: float | None = None
+    end: Annotated[float | None, Spec(unit="s", doc="the fault disappears at this time")] = None
 
     def __post_init__(self) -> None:
-        cls = fault_class(self.kind)
-        cls.validate(self)
+        if self.kind not in FAULT_KINDS:
+            fault_class(self.kind)  # registers every kind; raises for an unknown one
+        check_fields(self)
+        FAULT_KINDS[self.kind].validate(self)
 
     @property
     def label(self) -> str:
@@ -102,31 +105,36 @@ class Fault(ABC):
 
     @classmethod
     def validate(cls, spec: FaultSpec) -> None:
-        """Raise ScenarioError for a spec this kind cannot represent."""
+        """Raise a :class:`~testbed.fields.FieldError` for a spec this kind cannot represent."""
         allowed = cls.allowed_targets()
         if allowed and spec.target not in allowed:
-            raise ScenarioError(
-                f"fault '{cls.kind}': unknown target '{spec.target}'{did_you_mean(spec.target, allowed)}; "
-                f"allowed: {', '.join(allowed)}"
+            raise fail(
+                spec,
+                "target",
+                f"unknown target '{spec.target}' for '{cls.kind}'{did_you_mean(spec.target, allowed)}; "
+                f"allowed: {', '.join(allowed)}",
             )
         if spec.magnitude is None:
             if not cls.magnitude_optional:
-                raise ScenarioError(f"fault '{cls.kind}' needs a magnitude [{cls.unit}]")
+                raise fail(spec, (), f"fault '{cls.kind}' needs a magnitude [{cls.unit}]")
         else:
             if cls.magnitude_min is not None and spec.magnitude < cls.magnitude_min:
-                raise ScenarioError(f"fault '{cls.kind}': magnitude must be >= {cls.magnitude_min:g}")
+                raise fail(
+                    spec, "magnitude", f"fault '{cls.kind}': magnitude must be >= {cls.magnitude_min:g}"
+                )
             if cls.magnitude_max is not None and spec.magnitude > cls.magnitude_max:
-                raise ScenarioError(f"fault '{cls.kind}': magnitude must be <= {cls.magnitude_max:g}")
+                raise fail(
+                    spec, "magnitude", f"fault '{cls.kind}': magnitude must be <= {cls.magnitude_max:g}"
+                )
         if spec.profile.shape not in cls.shapes:
-            raise ScenarioError(
-                f"fault '{cls.kind}' does not support a '{spec.profile.shape}' profile; allowed: {', '.join(cls.shapes)}"
+            raise fail(
+                spec,
+                "profile",
+                f"fault '{cls.kind}' does not support a '{spec.profile.shape}' profile; "
+                f"allowed: {', '.join(cls.shapes)}",
             )
-        if spec.start < 0:
-            raise ScenarioError(f"fault '{cls.kind}': start must be >= 0, got {spec.start:g}")
         if spec.end is not None and spec.end <= spec.start:
-            raise ScenarioError(
-                f"fault '{cls.kind}': end ({spec.end:g}) must come after start ({spec.start:g})"
-            )
+            raise fail(spec, "end", f"must be after start ({spec.start:g} s), got {spec.end:g}")
 
 
 class PhysicalFault(Fault):
@@ -181,8 +189,10 @@ def fault_class(kind: str) -> type[Fault]:
     try:
         return FAULT_KINDS[kind]
     except KeyError:
-        raise ScenarioError(
-            f"unknown fault kind '{kind}'{did_you_mean(kind, FAULT_KINDS)}; allowed: {', '.join(FAULT_KINDS)}"
+        raise FieldError(
+            "FaultSpec",
+            "kind",
+            f"unknown fault kind '{kind}'{did_you_mean(str(kind), FAULT_KINDS)}; allowed: {', '.join(FAULT_KINDS)}",
         ) from None
 
 

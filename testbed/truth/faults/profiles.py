@@ -12,11 +12,12 @@ magnitude is ``magnitude * level``; it is *active* wherever the level is non-zer
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal, get_args
+from typing import Annotated, Literal, get_args
 
 import numpy as np
 
-from testbed.errors import ScenarioError
+from fdi.errors import did_you_mean
+from testbed.fields import CONFIG, Spec, check_fields, fail
 
 ProfileShape = Literal["step", "ramp", "intermittent"]
 PROFILE_SHAPES: tuple[str, ...] = get_args(ProfileShape)
@@ -36,27 +37,38 @@ class Profile:
         Cycle length [s] and on-fraction in (0, 1] (``intermittent`` only).
     """
 
+    __pydantic_config__ = CONFIG
     shape: ProfileShape = "step"
-    duration: float | None = None
-    period: float | None = None
-    duty: float | None = None
+    duration: Annotated[float | None, Spec(gt=0, unit="s", doc="ramp rise time")] = None
+    period: Annotated[float | None, Spec(gt=0, unit="s", doc="intermittent cycle length")] = None
+    duty: Annotated[float | None, Spec(gt=0, le=1, doc="intermittent on-fraction")] = None
 
     def __post_init__(self) -> None:
         if self.shape not in PROFILE_SHAPES:
-            raise ScenarioError(f"unknown profile shape '{self.shape}'; allowed: {', '.join(PROFILE_SHAPES)}")
+            raise fail(
+                self,
+                "shape",
+                f"unknown profile '{self.shape}'{did_you_mean(str(self.shape), PROFILE_SHAPES)}; "
+                f"allowed: {', '.join(PROFILE_SHAPES)}",
+            )
+        check_fields(self)
         if self.shape == "ramp":
-            if self.duration is None or not self.duration > 0:
-                raise ScenarioError("a ramp profile needs a duration > 0")
+            if self.duration is None:
+                raise fail(
+                    self, (), "a ramp profile needs a duration > 0: write {shape: ramp, duration: ...}"
+                )
         elif self.duration is not None:
-            raise ScenarioError(f"'duration' is only used by ramp profiles, not '{self.shape}'")
+            raise fail(self, "duration", f"only used by ramp profiles, not '{self.shape}'")
         if self.shape == "intermittent":
-            if self.period is None or not self.period > 0:
-                raise ScenarioError("an intermittent profile needs a period > 0")
-            if self.duty is None or not 0 < self.duty <= 1:
-                raise ScenarioError("an intermittent profile needs a duty in (0, 1]")
+            if self.period is None:
+                raise fail(self, (), "an intermittent profile needs a period > 0")
+            if self.duty is None:
+                raise fail(self, (), "an intermittent profile needs a duty in (0, 1]")
         elif self.period is not None or self.duty is not None:
-            raise ScenarioError(
-                f"'period' and 'duty' are only used by intermittent profiles, not '{self.shape}'"
+            raise fail(
+                self,
+                "period" if self.period is not None else "duty",
+                f"only used by intermittent profiles, not '{self.shape}'",
             )
 
     def active(self, t: np.ndarray, start: float, end: float | None = None) -> np.ndarray:

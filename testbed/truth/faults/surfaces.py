@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from testbed.errors import ScenarioError
+from testbed.fields import fail
 
 from .base import FaultSpec, PhysicalFault, register
 
@@ -30,7 +30,7 @@ class SurfaceStuck(PhysicalFault):
     def validate(cls, spec: FaultSpec) -> None:
         super().validate(spec)
         if spec.magnitude is not None and abs(spec.magnitude) > 0.6:
-            raise ScenarioError(f"fault '{cls.kind}': |magnitude| must be <= 0.6 rad")
+            raise fail(spec, "magnitude", f"fault '{cls.kind}': |magnitude| must be <= 0.6 rad")
 
     def increments(self, t: np.ndarray) -> dict[str, np.ndarray]:
         s = self.spec.target

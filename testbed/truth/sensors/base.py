@@ -18,13 +18,14 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Annotated, ClassVar
 
 import numpy as np
 from scipy.signal import lfilter
 
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
+from testbed.fields import Spec, check_fields
 
 from ..faults.base import SensorFault
 
@@ -33,15 +34,12 @@ from ..faults.base import SensorFault
 class ErrorModel:
     """Error of one term: white-noise std, turn-on bias std, optional bias correlation time."""
 
-    noise: float
-    bias: float
-    bias_tau: float | None = None
+    noise: Annotated[float, Spec(ge=0, unit="term unit", doc="white-noise standard deviation")]
+    bias: Annotated[float, Spec(ge=0, unit="term unit", doc="turn-on bias standard deviation")]
+    bias_tau: Annotated[float | None, Spec(gt=0, unit="s", doc="bias correlation time (Gauss-Markov)")] = None
 
     def __post_init__(self) -> None:
-        if not (self.noise >= 0 and self.bias >= 0):
-            raise ScenarioError("sensor noise and bias must be >= 0")
-        if self.bias_tau is not None and not self.bias_tau > 0:
-            raise ScenarioError("sensor bias_tau must be > 0")
+        check_fields(self)
 
 
 @dataclass(frozen=True)
@@ -49,16 +47,13 @@ class SensorSpec:
     """Configuration of one sensor: its rate, delay and the error model of each term."""
 
     name: str
-    rate: float
+    rate: Annotated[float, Spec(gt=0, unit="Hz", doc="sample rate, at most the log rate")]
     errors: tuple[tuple[str, ErrorModel], ...]
-    delay: float = 0.0
+    delay: Annotated[float, Spec(ge=0, le=2, unit="s", doc="measurement delay")] = 0.0
 
     def __post_init__(self) -> None:
         cls = sensor_type(self.name)
-        if not self.rate > 0:
-            raise ScenarioError(f"sensor '{self.name}': rate must be > 0")
-        if self.delay < 0:
-            raise ScenarioError(f"sensor '{self.name}': delay must be >= 0")
+        check_fields(self)
         terms = [t for t, _ in self.errors]
         if sorted(terms) != sorted(cls.terms):
             raise ScenarioError(f"sensor '{self.name}': error terms must be {', '.join(cls.terms)}")

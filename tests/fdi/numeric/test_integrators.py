@@ -178,6 +178,6 @@ equations:
 
 
 def test_scenario_integrators_match_the_bank() -> None:
-    from testbed.scenario.config import INTEGRATORS as SCENARIO_INTEGRATORS
+    from testbed.config import INTEGRATORS as SCENARIO_INTEGRATORS
 
     assert SCENARIO_INTEGRATORS == INTEGRATORS

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from testbed.campaign import CampaignError, Choice, Uniform, campaign_from_text, load_campaign
-from testbed.campaign.config import child_sequence, dispersion_bins
+from testbed.config.campaign import child_sequence, dispersion_bins
 
 ROOT = Path(__file__).resolve().parents[3]
 SHIPPED = ROOT / "scenarios" / "campaigns" / "prop_blade_mc.yaml"

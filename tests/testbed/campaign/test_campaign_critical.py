@@ -8,8 +8,8 @@ from hypothesis import strategies as st
 from numpy.lib.stride_tricks import sliding_window_view
 
 from testbed.campaign.critical import critical_multipliers, max_kth_largest
+from testbed.config import Cusum, Persistence
 from testbed.run.detection import filtered_alarm
-from testbed.scenario import Cusum, Persistence
 
 LIVE = 1.0
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from campaign_tasks import die_on, fail_on, pid, square
 
-from testbed.campaign.config import ExecutorConfig
 from testbed.campaign.execute import Crashed, ProcessEngine, make_engine
+from testbed.config.campaign import ExecutorConfig
 
 
 @pytest.fixture(scope="module")

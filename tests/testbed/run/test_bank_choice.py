@@ -6,8 +6,8 @@ import json
 from pathlib import Path
 
 from fdi.model.conditioning import singular_edges, uses_singular_edge
+from testbed.config import scenario_from_text
 from testbed.run.bank import resolve_bank
-from testbed.scenario import scenario_from_text
 
 ROOT = Path(__file__).resolve().parents[3]
 SCENARIOS = ROOT / "scenarios"

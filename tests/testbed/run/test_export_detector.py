@@ -12,9 +12,9 @@ import pytest
 
 from fdi.numeric.export import export_c
 from fdi.testing.cdriver import build, compiler, driver_source, write_log
+from testbed.config import Cusum, load_scenario
 from testbed.run.export import export_detector
 from testbed.run.pipeline import run_scenario
-from testbed.scenario import Cusum, load_scenario
 
 ROOT = Path(__file__).resolve().parents[3]
 pytestmark = pytest.mark.skipif(compiler() is None, reason="no C compiler")

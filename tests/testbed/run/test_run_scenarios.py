@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 
 from testbed.cli import main
+from testbed.config import load_scenario
 from testbed.run import run_scenario, summary, write_results
-from testbed.scenario import load_scenario
 
 ROOT = Path(__file__).resolve().parents[3]
 SCENARIOS = ROOT / "scenarios"

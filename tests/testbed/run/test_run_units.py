@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from testbed.config import Cusum, Persistence, ThresholdPolicy
 from testbed.run.calibration import thresholds
 from testbed.run.detection import condition, cusum, detect, lowpass_filter, persistence
 from testbed.run.isolation import Hypothesis, candidates, isolate, isolation_verdict, signatures
-from testbed.scenario import Cusum, Persistence, ThresholdPolicy
 
 
 def test_persistence_needs_k_of_the_last_n() -> None:

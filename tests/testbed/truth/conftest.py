@@ -8,6 +8,7 @@ import pytest
 from truth_flights import CRUISE_TURNS, DAMAGE, DAMAGE_ONSET, fly, segment_config
 
 from fdi.yamlio import load_yaml
+from testbed.config import truth_scenario
 from testbed.errors import ScenarioError
 from testbed.truth import (
     Command,
@@ -16,7 +17,6 @@ from testbed.truth import (
     Mission,
     TruthConfig,
     Turbulence,
-    parse_truth_config,
 )
 from testbed.truth.parameters import AircraftParameters, load_parameters
 
@@ -30,7 +30,7 @@ def params() -> AircraftParameters:
 def cruise_config() -> TruthConfig:
     """The demo scenario: 300 s, turns, altitude steps, moderate turbulence."""
     doc = load_yaml(CRUISE_TURNS, error=ScenarioError)
-    return parse_truth_config(doc)
+    return truth_scenario(doc).truth
 
 
 @pytest.fixture(scope="session")

@@ -39,9 +39,12 @@ def test_end_clears_the_fault() -> None:
     [
         ({"shape": "ramp"}, "needs a duration"),
         ({"shape": "intermittent", "period": 1.0}, "needs a duty"),
-        ({"shape": "intermittent", "period": 1.0, "duty": 1.5}, "needs a duty"),
+        (
+            {"shape": "intermittent", "period": 1.0, "duty": 1.5},
+            r"Profile.duty: must be within \(0, 1\], got 1.5",
+        ),
         ({"shape": "step", "duration": 2.0}, "only used by ramp"),
-        ({"shape": "saw"}, "unknown profile shape"),
+        ({"shape": "saw"}, "Profile.shape: unknown profile 'saw'; allowed: step, ramp, intermittent"),
     ],
 )
 def test_invalid_profiles(kwargs, msg) -> None:

@@ -108,7 +108,7 @@ def test_sensor_config_is_validated() -> None:
 
     with pytest.raises(ScenarioError, match=r"unknown sensor 'gpss'.*did you mean 'gps'"):
         SensorSpec("gpss", 5.0, ())
-    with pytest.raises(ScenarioError, match="noise and bias must be >= 0"):
+    with pytest.raises(ScenarioError, match=r"ErrorModel.noise: must be >= 0, got -1"):
         ErrorModel(noise=-1.0, bias=0.0)
     with pytest.raises(ScenarioError, match="error terms must be"):
         SensorSpec("gps", 5.0, (("north", ErrorModel(0.1, 0.1)),))

@@ -8,8 +8,9 @@ import textwrap
 import pytest
 
 from fdi.yamlio import parse_yaml
+from testbed.config import truth_scenario
 from testbed.errors import ScenarioError
-from testbed.truth import TruthConfig, parse_truth_config
+from testbed.truth import TruthConfig
 from testbed.truth.config import Command, InitialState
 
 VALID = """\
@@ -51,6 +52,11 @@ def doc(text: str):
     return parse_yaml(textwrap.dedent(text), "scenario.yaml", error=ScenarioError)
 
 
+def parse_truth_config(d) -> TruthConfig:
+    """The truth sections of a scenario document."""
+    return truth_scenario(d).truth
+
+
 def test_valid_sections_build_a_frozen_config() -> None:
     cfg = parse_truth_config(doc(VALID))
     assert isinstance(cfg, TruthConfig)
@@ -86,7 +92,10 @@ def _error(text: str) -> str:
 @pytest.mark.parametrize(
     ("text", "expected"),
     [
-        ("flight:\n  duration: -5\n", r"scenario.yaml:2: flight.duration: must be > 0"),
+        (
+            "flight:\n  duration: -5\n",
+            r"scenario.yaml:2: flight.duration: must be within \(0, 7200\], got -5",
+        ),
         (
             "flight:\n  duraton: 50\n",
             r"scenario.yaml:2: flight.duraton: unknown key 'duraton' \(did you mean 'duration'\?\)",
@@ -113,7 +122,7 @@ def _error(text: str) -> str:
         ),
         (
             "faults:\n  - {kind: propeller_damage, start: 5, magnitude: 1.5}\n",
-            r"scenario.yaml:2: faults\[0\]: .*magnitude must be <= 0.99",
+            r"scenario.yaml:2: faults\[0\].magnitude: .*magnitude must be <= 0.99",
         ),
         (
             "faults:\n  - {kind: propeller_damage, start: 5}\n",
@@ -121,7 +130,7 @@ def _error(text: str) -> str:
         ),
         (
             "faults:\n  - {kind: motor_resistance, start: 5, magnitude: 0.5, profile: ramp}\n",
-            r"scenario.yaml:2: faults\[0\].profile: a ramp profile needs duration",
+            r"scenario.yaml:2: faults\[0\].profile: a ramp profile needs a duration",
         ),
         (
             "faults:\n  - {kind: motor_resistance, start: 5, magnitude: 0.5, profile: {shape: intermittent, period: 2}}\n",
@@ -129,7 +138,7 @@ def _error(text: str) -> str:
         ),
         (
             "faults:\n  - {kind: surface_stuck, target: rudder, start: 5, profile: {shape: ramp, duration: 2}}\n",
-            r"faults\[0\]: fault 'surface_stuck' does not support a 'ramp' profile",
+            r"faults\[0\].profile: fault 'surface_stuck' does not support a 'ramp' profile",
         ),
         (
             "faults:\n  - {kind: sensor_bias, target: P_bar, start: 20, end: 10, magnitude: 5}\n",
@@ -137,7 +146,7 @@ def _error(text: str) -> str:
         ),
         (
             "flight:\n  turbulence: moderat\n",
-            r"scenario.yaml:2: flight.turbulence: unknown turbulence level 'moderat' \(did you mean 'moderate'\?\)",
+            r"scenario.yaml:2: flight.turbulence: unknown value 'moderat' \(did you mean 'moderate'\?\)",
         ),
         (
             "flight:\n  log_rate: 70\n",
@@ -183,7 +192,7 @@ def test_bad_sections_are_located(text: str, expected: str) -> None:
 def test_python_construction_is_validated_too() -> None:
     from testbed.truth import FaultSpec
 
-    with pytest.raises(ScenarioError, match="duration must be > 0"):
+    with pytest.raises(ScenarioError, match=r"TruthConfig.duration: must be within \(0, 7200\]"):
         TruthConfig(duration=0)
     with pytest.raises(ScenarioError, match="after the end of the flight"):
         TruthConfig(duration=10, faults=(FaultSpec("propeller_damage", "propeller", 20.0, 0.2),))

@@ -11,7 +11,7 @@ from fdi.model import StructuralModel, load_model
 from testbed.config import ModelBinding, load_binding, parse_binding
 from testbed.config.binding import Signal, binding_file
 from testbed.errors import ScenarioError
-from testbed.scenario import bind
+from testbed.run.binding import bind
 from testbed.truth import FAULT_KINDS, FaultSpec
 from testbed.truth.channels import LOG_CHANNELS
 from testbed.truth.parameters import load_parameters

@@ -9,15 +9,18 @@ from pathlib import Path
 import pytest
 import yaml
 
+from testbed.config import Cusum, Persistence, load_scenario, scenario_from_text, scenario_schema
 from testbed.errors import ScenarioError
-from testbed.scenario import (
-    Cusum,
-    Persistence,
-    load_scenario,
-    scenario_from_text,
-    scenario_schema,
-    validate,
-)
+
+
+def validate(doc: object, schema: dict) -> list[str]:
+    """Every error of ``doc`` against ``schema``, by a real JSON Schema validator."""
+    import jsonschema
+
+    cls = jsonschema.validators.validator_for(schema)
+    cls.check_schema(schema)
+    return [f"{list(e.absolute_path)}: {e.message}" for e in cls(schema).iter_errors(doc)]
+
 
 ROOT = Path(__file__).resolve().parents[3]
 SHIPPED = sorted((ROOT / "scenarios").glob("*.yaml"))
@@ -91,7 +94,10 @@ BAD = {
         GOOD.replace("target: I_mot_m", "target: I_mot_x"),
         "unknown target 'I_mot_x'",
     ),
-    "negative duration": (GOOD.replace("duration: 30.0", "duration: -5.0"), "flight.duration: must be > 0"),
+    "negative duration": (
+        GOOD.replace("duration: 30.0", "duration: -5.0"),
+        "flight.duration: must be within (0, 7200], got -5",
+    ),
     "onset after the end": (GOOD.replace("start: 20.0", "start: 45.0"), "after the end of the flight"),
     "missing model file": (GOOD + "model: ../nowhere/model.yaml\n", "model: model file not found"),
     "malformed YAML": ("name: t\nflight: {duration: 30\n", "malformed YAML"),
@@ -102,12 +108,12 @@ BAD = {
     "wrong type": (GOOD.replace("calibration_flights: 2", "calibration_flights: two"), "expected an integer"),
     "out of range": (
         GOOD.replace("bank: selected", "parameter_error: 1.5"),
-        "fdi.parameter_error: must be < 1",
+        "fdi.parameter_error: must be within [0, 1), got 1.5",
     ),
     "unknown filter": (GOOD.replace("kind: cusum", "kind: cusun"), "did you mean 'cusum'?"),
     "negative low-pass": (
         GOOD.replace("calibration_flights: 2,", "calibration_flights: 2, lowpass: -1.0,"),
-        "fdi.thresholds.lowpass: must be >= 0",
+        "fdi.thresholds.lowpass: must be within [0, 60], got -1",
     ),
     "binding to a missing channel": (
         GOOD + "  binding: {n_m: n_pp}\n",
