@@ -16,7 +16,7 @@ from pathlib import Path
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("bank", help="select and screen a residual bank for a model, write a bank file")
-    p.add_argument("model", help="native model file")
+    p.add_argument("model", help="native model file (its binding file, if any, maps it onto the truth log)")
     p.add_argument("--out", required=True, type=Path, help="bank file to write (.json)")
     p.add_argument(
         "--flight", type=Path, default=Path("scenarios/cruise_turns.yaml"), help="fault-free screening flight"
@@ -40,19 +40,24 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _screening_flight(path: Path, seed: int, duration: float):
+def _screening_flight(path: Path, seed: int, duration: float, model, model_file: Path):
+    """A fault-free truth flight's time and the model's known signals on it, read through the
+    model's binding file (log channel names directly when the model has none)."""
     import numpy as np
 
-    from testbed.config import load_truth_scenario
+    from testbed.config import binding_file, load_binding, load_truth_scenario
     from testbed.errors import ScenarioError
     from testbed.truth import TruthModel
 
     config = load_truth_scenario(path).truth
-    with TruthModel(config) as model:
-        model.reset(seed=seed)
-        log = model.run(until=duration)
+    with TruthModel(config) as truth:
+        truth.reset(seed=seed)
+        log = truth.run(until=duration)
     if log.diverged:
         raise ScenarioError(f"{path}: the screening flight diverged: {log.divergence}")
+    if binding_file(model_file).is_file():
+        channels = load_binding(model, model_file).channels
+        return np.asarray(log.time), {v: np.asarray(log[c]) for v, c in channels.items()}
     return np.asarray(log.time), {k: np.asarray(log[k]) for k in log.names()}
 
 
@@ -95,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
     search_model = model if edges is None else well_conditioned(model, edges)
     screen = None
     if not args.no_screen:
-        t, sig = _screening_flight(args.flight, args.seed, args.duration)
+        t, sig = _screening_flight(args.flight, args.seed, args.duration, model, Path(args.model))
 
         def screen(gens):
             return [r.ok for r in screen_generators(search_model, gens, t, sig)]

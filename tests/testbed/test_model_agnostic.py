@@ -1,8 +1,10 @@
 """The testbed knows no model by heart: every model-specific name comes from a binding file.
 
 Scans the testbed's sources for the equation ids and the variable and parameter names of
-every shipped model (fdi/models/*.yaml). Equation ids may appear nowhere in testbed/ (code,
-comments or docstrings). Variable and parameter names may not appear as string literals
+every shipped model (fdi/models/*.yaml). No equation id may be a string literal anywhere in
+testbed/, and code-like ids (c93, s22) may not appear at all, not even in comments or
+docstrings (descriptive ids such as ``gas_law`` read like prose there). Variable and
+parameter names may not appear as string literals
 outside testbed/truth/ (the truth aircraft names its own log channels and parameters, which
 the shipped models reuse by design; the binding files map one onto the other); names of one
 or two letters without an underscore (p, q, m, g) are too generic to check.
@@ -38,15 +40,22 @@ def names() -> tuple[set[str], set[str]]:
     return eqs, variables
 
 
+def test_there_is_more_than_one_shipped_model() -> None:
+    assert len(MODELS) >= 2, MODELS
+
+
 def test_no_equation_id_appears_in_the_testbed(names: tuple[set[str], set[str]]) -> None:
     eqs, _ = names
+    coded = {e for e in eqs if re.fullmatch(r"[a-z]{1,2}\d+", e)}
+    assert {"c93", "s22"} <= coded  # the check has teeth: the paper's ids are code-like
     # a whole word, not an XML tag such as <c1> in the generated JSBSim systems
     pattern = re.compile(
-        r"(?<![<\w/])(" + "|".join(sorted(map(re.escape, eqs), key=len, reverse=True)) + r")\b"
+        r"(?<![<\w/])(" + "|".join(sorted(map(re.escape, coded), key=len, reverse=True)) + r")\b"
     )
     hits = []
     for path in SOURCES:
-        for tok in tokenize.generate_tokens(io.StringIO(path.read_text(encoding="utf-8")).readline):
+        text = path.read_text(encoding="utf-8")
+        for tok in tokenize.generate_tokens(io.StringIO(text).readline):
             if tok.type in (tokenize.NAME, tokenize.STRING, tokenize.COMMENT) or tok.type == getattr(
                 tokenize, "FSTRING_MIDDLE", -1
             ):
@@ -54,6 +63,9 @@ def test_no_equation_id_appears_in_the_testbed(names: tuple[set[str], set[str]])
                     hits.append(
                         f"{path.relative_to(ROOT)}:{tok.start[0]}: {m.group(0)} in {tok.string[:60]!r}"
                     )
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in eqs:
+                hits.append(f"{path.relative_to(ROOT)}:{node.lineno}: literal {node.value!r}")
     assert not hits, "\n".join(hits)
 
 
