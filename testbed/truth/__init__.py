@@ -24,7 +24,7 @@ from .config import (
 )
 from .faults import FAULT_KINDS, FaultSpec, Profile
 from .log import Divergence, FaultTrace, FlightLog, Signals, Timings
-from .model import StepResult, TruthModel
+from .model import ResetResult, StepInfo, StepResult, TruthModel
 from .sensors import SENSOR_TYPES, ErrorModel, SensorSpec, default_sensor_specs
 
 __all__ = [
@@ -41,8 +41,10 @@ __all__ = [
     "InitialState",
     "Mission",
     "Profile",
+    "ResetResult",
     "SensorSpec",
     "Signals",
+    "StepInfo",
     "StepResult",
     "Timings",
     "TruthConfig",

@@ -3,17 +3,28 @@
 Gymnasium-like protocol::
 
     model = TruthModel(config)
-    model.reset(seed=7)          # fresh JSBSim instance, initial state, warm-up, sample 0
-    model.step()                 # one log interval (config.frames_per_sample frames)
-    log = model.run()            # ... to the end (or ``until``); returns a FlightLog
+    obs, info = model.reset(seed=7)       # fresh JSBSim instance, warm-up, sample 0
+    obs, terminated, truncated, info = model.step({"altitude": 120.0})  # one log interval
+    log = model.run()                     # ... to the end (or ``until``); a FlightLog
     model.close()
+
+``step`` returns the sensor sample of the new log instant (``observation``: every measured
+channel and every input the FDI system knows, by name) and optionally takes autopilot
+commands (``airspeed`` [m/s], ``altitude`` [m], ``heading`` [rad]) that act from the next
+frame on, so an on-board FDI system can run inside the flight loop and a controller can
+react to its alarms. The observations equal the batch log's sensors sample for sample
+(:class:`~testbed.truth.sensors.base.SensorStream` draws the same noise from the same
+seeds). ``terminated`` means the flight diverged, ``truncated`` that the configured end is
+reached.
 
 Per log interval the Python side only (1) applies the scheduled events whose sample has
 come (mission commands, physical-fault property values, both precomputed), (2) runs the
 JSBSim frames, (3) reads one row of cached property nodes into a preallocated array and
 (4) checks for divergence with a few comparisons. The autopilot, servos, battery, ESC
 and motor run inside JSBSim. Derived truth, sensors (vectorised noise, drawn for the
-whole flight) and the fault ground truth are computed from the array afterwards.
+whole flight) and the fault ground truth are computed from the array afterwards by
+:meth:`TruthModel.flight_log`; :meth:`TruthModel.step` computes the newest sample of each
+sensor as it goes.
 
 Timing convention: the row of sample k holds the state at ``t_k = k / log_rate`` on the
 log clock (0 = end of the warm-up). An event of sample k is written right after row k is
@@ -27,16 +38,18 @@ import math
 import struct
 import time
 import zlib
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
 
+from fdi.errors import did_you_mean
 from testbed.errors import SimulationError
 
 from .adapter import RAW_FACTORS, RAW_INDEX, RAW_KEYS, TURB_MILSPEC, WRITES, JSBSimAdapter, seed_for_jsbsim
 from .autopilot import (
+    COMMAND_HOOKS,
     GUIDANCE_RATE,
     Event,
     WaypointGuidance,
@@ -49,6 +62,7 @@ from .faults import PhysicalFault, SensorFault, build_fault
 from .log import Divergence, FaultTrace, FlightLog, Signals, Timings
 from .parameters import AircraftParameters, load_parameters, parameters_path
 from .sensors import SENSOR_TYPES
+from .sensors.base import SensorStream
 from .units import FT
 
 #: Healthy value of every physical-fault hook.
@@ -64,13 +78,54 @@ INPUT_KEYS = ("delta_a_inp", "delta_e_inp", "delta_r_inp", "delta_t_inp")
 COMMAND_KEYS = {"airspeed_cmd": "V_a_cmd", "altitude_cmd": "z_cmd", "course_cmd": "chi_cmd"}
 
 
-class StepResult(NamedTuple):
-    """What :meth:`TruthModel.step` and :meth:`TruthModel.reset` return."""
+@dataclass(frozen=True)
+class StepInfo:
+    """Where a step left the flight."""
 
     time: float  #: log time of the newest sample [s]
     index: int  #: its index
-    terminated: bool  #: the flight is over (end reached or diverged)
-    divergence: Divergence | None
+    divergence: Divergence | None  #: why the flight stopped, when it diverged
+
+
+class StepResult(NamedTuple):
+    """What :meth:`TruthModel.step` returns (Gymnasium's step without a reward)."""
+
+    observation: dict[str, float]  #: measured channels and inputs at the new sample
+    terminated: bool  #: the flight diverged
+    truncated: bool  #: the configured end of the flight is reached
+    info: StepInfo
+
+    @property
+    def time(self) -> float:
+        return self.info.time
+
+    @property
+    def index(self) -> int:
+        return self.info.index
+
+    @property
+    def divergence(self) -> Divergence | None:
+        return self.info.divergence
+
+    @property
+    def done(self) -> bool:
+        """The flight goes no further (diverged or at its end)."""
+        return self.terminated or self.truncated
+
+
+class ResetResult(NamedTuple):
+    """What :meth:`TruthModel.reset` returns: sample 0 (Gymnasium's ``obs, info``)."""
+
+    observation: dict[str, float]
+    info: StepInfo
+
+    @property
+    def time(self) -> float:
+        return self.info.time
+
+    @property
+    def index(self) -> int:
+        return self.info.index
 
 
 def _stream(seed: int, *key: int) -> np.random.SeedSequence:
@@ -117,12 +172,15 @@ class TruthModel:
         self._divergence: Divergence | None = None
 
     # ------------------------------------------------------------------ protocol
-    def reset(self, *, seed: int | None = None) -> StepResult:
+    def reset(self, *, seed: int | None = None, options: Mapping[str, object] | None = None) -> ResetResult:
         """Start a new flight: fresh JSBSim instance, initial state, warm-up, sample 0.
 
         ``seed`` fixes every random draw (JSBSim turbulence, sensor noise, fault noise);
-        without one a fresh seed is drawn from the OS and recorded in the log.
+        without one a fresh seed is drawn from the OS and recorded in the log. ``options``
+        is accepted for the Gymnasium protocol; no option is defined yet.
         """
+        if options:
+            raise SimulationError(f"reset: unknown options {sorted(options)}")
         t0 = time.perf_counter()
         cfg = self.config
         if seed is None:
@@ -178,19 +236,80 @@ class TruthModel:
         self._k = 0
         self._record(0)
         self._timing = {"setup": t1 - t0, "warmup": t2 - t1, "flight": 0.0, "post": 0.0}
+        self._streams: dict[str, SensorStream] | None = None
+        self._rows: dict[int, dict[str, np.ndarray]] = {}
         if self._divergence is None:
             self._apply_events(0)
-        return StepResult(0.0, 0, self._divergence is not None, self._divergence)
+        return ResetResult(self.observation(), StepInfo(0.0, 0, self._divergence))
 
-    def step(self) -> StepResult:
-        """Advance one log interval and record the new sample."""
+    def step(self, action: Mapping[str, float] | None = None) -> StepResult:
+        """Apply ``action`` (autopilot commands, from the next frame on), advance one log
+        interval, record the new sample and return its observation.
+
+        ``action`` maps ``airspeed`` [m/s], ``altitude`` [m] and ``heading`` [rad] (course
+        over ground; waypoint guidance, when active, overrides it at its next update) to new
+        references. At the end of the flight, or after a divergence, the flight stays where
+        it is and the same sample is returned.
+
+        Raises
+        ------
+        SimulationError
+            Before :meth:`reset`, or for an unknown or non-finite command.
+        """
         self._require_running()
+        if action:
+            self._command(action)
         last = self.config.n_samples - 1
         if self._divergence is None and self._k < last:
             self._advance(self._k + 1)
         k = self._k
-        done = self._divergence is not None or k >= last
-        return StepResult(k / self.config.log_rate, k, done, self._divergence)
+        info = StepInfo(k / self.config.log_rate, k, self._divergence)
+        return StepResult(self.observation(), self._divergence is not None, k >= last, info)
+
+    def observation(self) -> dict[str, float]:
+        """The newest sample of every measured channel and input, as the log will hold it."""
+        self._require_running()
+        k = self._k
+        if self._streams is None:
+            self._streams = {
+                name: SensorStream(
+                    self._sensors[name], self.config.log_rate, self.config.duration, rng, faults
+                )
+                for name, (rng, faults) in self._sensor_draws().items()
+            }
+        out: dict[str, float] = {}
+        for stream in self._streams.values():
+            out.update(stream.at(k, self._truth_row))
+        raw = self._buf[k]
+        for key in INPUT_KEYS:
+            out[key] = float(raw[RAW_INDEX[key]] * RAW_FACTORS[RAW_INDEX[key]])
+        return out
+
+    def _truth_row(self, i: int) -> dict[str, np.ndarray]:
+        """Derived truth of log row ``i`` as one-element arrays (cached while it is needed)."""
+        row = self._rows.get(i)
+        if row is None:
+            raw = np.multiply(self._buf[i : i + 1].T, np.asarray(RAW_FACTORS)[:, None], order="C")
+            row = self._rows[i] = self._derive_truth({key: raw[j] for j, key in enumerate(RAW_KEYS)})
+            if len(self._rows) > 4096:  # rows a delayed sensor may still read stay
+                for old in sorted(self._rows)[:2048]:
+                    del self._rows[old]
+        return row
+
+    def _command(self, action: Mapping[str, float]) -> None:
+        for field, value in action.items():
+            hook = COMMAND_HOOKS.get(field)
+            if hook is None:
+                raise SimulationError(
+                    f"unknown command '{field}'{did_you_mean(str(field), COMMAND_HOOKS)}; allowed: "
+                    f"{', '.join(COMMAND_HOOKS)}"
+                )
+            x = float(value)
+            if not math.isfinite(x):
+                raise SimulationError(f"command '{field}' must be finite, got {value!r}")
+            assert self._adapter is not None
+            self._adapter.writer(hook)(x)
+            self._applied.append((self._k, hook, x))
 
     def run(self, until: float | None = None) -> FlightLog:
         """Fly to ``until`` [s] (default: the end of the flight) and return the log so far."""
@@ -540,10 +659,11 @@ class TruthModel:
                 arr[min(n, k + 1) :] = value
         return out
 
-    def _measure(
-        self, truth: dict[str, np.ndarray], n: int
-    ) -> tuple[dict[str, np.ndarray], dict[str, float]]:
-        cfg = self.config
+    def _sensor_draws(
+        self,
+    ) -> dict[str, tuple[np.random.Generator, list[tuple[str, SensorFault, np.random.Generator]]]]:
+        """Each sensor's noise generator and its faults (channel, fault, generator), seeded
+        from the flight's seed: one stream per sensor and one per fault and channel."""
         assert self._seed is not None
         per_sensor: dict[str, list[tuple[str, SensorFault, np.random.Generator]]] = {
             s: [] for s in self._sensors
@@ -556,11 +676,20 @@ class TruthModel:
                 for ch in channels:
                     rng = np.random.default_rng(_stream(self._seed, 2, i, _name_key(ch)))
                     per_sensor[sensor].append((ch, f, rng))
+        return {
+            name: (np.random.default_rng(_stream(self._seed, 1, _name_key(name))), per_sensor[name])
+            for name in self._sensors
+        }
+
+    def _measure(
+        self, truth: dict[str, np.ndarray], n: int
+    ) -> tuple[dict[str, np.ndarray], dict[str, float]]:
+        cfg = self.config
         out: dict[str, np.ndarray] = {}
         biases: dict[str, float] = {}
-        for name, sensor in self._sensors.items():
-            rng = np.random.default_rng(_stream(self._seed, 1, _name_key(name)))
-            values, b = sensor.measure(truth, cfg.log_rate, cfg.duration, n, rng, per_sensor[name])
+        for name, (rng, faults) in self._sensor_draws().items():
+            sensor = self._sensors[name]
+            values, b = sensor.measure(truth, cfg.log_rate, cfg.duration, n, rng, faults)
             out.update(values)
             biases.update({f"{name}.{term}": v for term, v in b.items()})
         return out, biases

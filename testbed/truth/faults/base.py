@@ -15,7 +15,7 @@ Each kind lives in its own module and registers itself in :data:`FAULT_KINDS`.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Annotated, ClassVar
 
@@ -170,6 +170,12 @@ class SensorFault(Fault):
     @abstractmethod
     def apply(self, t: np.ndarray, y: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """Return the corrupted samples ``y`` taken at times ``t`` (do not modify ``y``)."""
+
+    @abstractmethod
+    def stream(self, t: np.ndarray, rng: np.random.Generator) -> Callable[[int, float], float]:
+        """The same fault sample by sample: ``f(j, y_j)`` corrupts sample ``j`` (taken at
+        ``t[j]``, called for ``j = 0, 1, ...`` in order) exactly as :meth:`apply` does on the
+        whole series; random draws for every sample of ``t`` are made here, up front."""
 
 
 #: kind -> fault class, filled by the kind modules.

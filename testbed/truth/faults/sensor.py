@@ -1,10 +1,15 @@
 """Sensor faults, applied to one measured channel (or every channel of a sensor).
 
 All are vectorised over the sensor's own sample times ``t``; ``y`` is the healthy
-measurement (noise included). Magnitudes are in the channel's unit.
+measurement (noise included). Magnitudes are in the channel's unit. Each also runs sample by
+sample (:meth:`~testbed.truth.faults.base.SensorFault.stream`, for flying with the sensors
+read online), bit for bit the same as its vectorised form.
 """
 
 from __future__ import annotations
+
+import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -22,6 +27,10 @@ class SensorBias(SensorFault):
     def apply(self, t: np.ndarray, y: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         return y + self.spec.value(t)
 
+    def stream(self, t: np.ndarray, rng: np.random.Generator) -> Callable[[int, float], float]:
+        v = self.spec.value(t).tolist()
+        return lambda j, y: y + v[j]
+
 
 @register
 class SensorDrift(SensorFault):
@@ -35,6 +44,16 @@ class SensorDrift(SensorFault):
         rate = self.spec.value(t)
         dt = np.diff(t, prepend=t[0])
         return y + np.cumsum(rate * dt)
+
+    def stream(self, t: np.ndarray, rng: np.random.Generator) -> Callable[[int, float], float]:
+        inc = (self.spec.value(t) * np.diff(t, prepend=t[0])).tolist()
+        offset = [0.0]
+
+        def drift(j: int, y: float) -> float:
+            offset[0] = offset[0] + inc[j] if j else inc[0]  # the running sum cumsum makes
+            return y + offset[0]
+
+        return drift
 
 
 @register
@@ -60,6 +79,21 @@ class SensorStuck(SensorFault):
         out[keep] = y[last_free[keep]]
         return out
 
+    def stream(self, t: np.ndarray, rng: np.random.Generator) -> Callable[[int, float], float]:
+        on = self.spec.active(t).tolist()
+        held = self.spec.magnitude
+        last: list[float | None] = [None]
+
+        def stuck(j: int, y: float) -> float:
+            if not on[j]:
+                last[0] = y
+                return y
+            if held is not None:
+                return float(held)
+            return y if last[0] is None else last[0]
+
+        return stuck
+
 
 @register
 class SensorNoise(SensorFault):
@@ -72,6 +106,10 @@ class SensorNoise(SensorFault):
 
     def apply(self, t: np.ndarray, y: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         return y + self.spec.value(t) * rng.standard_normal(len(t))
+
+    def stream(self, t: np.ndarray, rng: np.random.Generator) -> Callable[[int, float], float]:
+        v = (self.spec.value(t) * rng.standard_normal(len(t))).tolist()
+        return lambda j, y: y + v[j]
 
 
 @register
@@ -89,6 +127,10 @@ class SensorDropout(SensorFault):
         out[self.spec.active(t)] = np.nan
         return out
 
+    def stream(self, t: np.ndarray, rng: np.random.Generator) -> Callable[[int, float], float]:
+        on = self.spec.active(t).tolist()
+        return lambda j, y: math.nan if on[j] else y
+
 
 @register
 class SensorScale(SensorFault):
@@ -100,3 +142,7 @@ class SensorScale(SensorFault):
 
     def apply(self, t: np.ndarray, y: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         return y * (1.0 + self.spec.value(t))
+
+    def stream(self, t: np.ndarray, rng: np.random.Generator) -> Callable[[int, float], float]:
+        g = (1.0 + self.spec.value(t)).tolist()
+        return lambda j, y: y * g[j]

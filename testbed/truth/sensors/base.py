@@ -16,7 +16,7 @@ noise does not depend on the other sensors, on the faults or on where a run stop
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Annotated, ClassVar
 
@@ -165,6 +165,55 @@ class Sensor(ABC):
         hold = np.floor(log_t * self.spec.rate + 1e-9).astype(np.intp)
         hold = np.minimum(hold, n_s - 1)
         return {c: values[c][hold] for c in self.channels}, biases
+
+
+class SensorStream:
+    """One sensor read online, log sample by log sample, equal to :meth:`Sensor.measure`.
+
+    The error sequences (and every fault's random draws) are drawn up front for the whole
+    configured flight from the same streams :meth:`Sensor.measure` uses; each new sensor
+    sample is computed from the derived truth row it looks at (``truth_row(i)``, one-element
+    arrays) with the same arithmetic, so the online and the batch measurements are the same
+    numbers.
+    """
+
+    def __init__(
+        self,
+        sensor: Sensor,
+        log_rate: float,
+        duration: float,
+        rng: np.random.Generator,
+        faults: Sequence[tuple[str, SensorFault, np.random.Generator]] = (),
+    ) -> None:
+        self.sensor = sensor
+        self.log_rate = log_rate
+        self.t = sensor.sample_times(duration)
+        self.errors, self.biases = sensor.draw_errors(len(self.t), rng)
+        delay = sensor.spec.delay
+        self.idx = np.floor(np.maximum(self.t - delay, 0.0) * log_rate + 1e-9).astype(np.intp).tolist()
+        self.faults = [(ch, f.stream(self.t, frng)) for ch, f, frng in faults]
+        self.samples: dict[str, list[float]] = {c: [] for c in sensor.channels}
+        self._zero = np.zeros(1, dtype=np.intp)
+
+    def at(self, k: int, truth_row: Callable[[int], Mapping[str, np.ndarray]]) -> dict[str, float]:
+        """The channels as logged at log sample ``k`` (the newest sensor sample, held)."""
+        rate = self.sensor.spec.rate
+        j = min(int(np.floor(k / self.log_rate * rate + 1e-9)), len(self.t) - 1)
+        s = self.sensor
+        while len(self.samples[s.channels[0]]) <= j:
+            n = len(self.samples[s.channels[0]])
+            truth = truth_row(self.idx[n])
+            ideal = s.ideal(truth, self._zero)
+            corrupted = {term: ideal[term] + self.errors[term][n : n + 1] for term in s.terms}
+            values = s.to_channels(corrupted, truth, self._zero)
+            out = {c: float(values[c][0]) for c in s.channels}
+            for channel, fault in self.faults:
+                out[channel] = fault(n, out[channel])
+            for channel in s.wrapped:
+                out[channel] = float(np.angle(np.exp(1j * np.array([out[channel]])))[0])
+            for c in s.channels:
+                self.samples[c].append(out[c])
+        return {c: self.samples[c][j] for c in s.channels}
 
 
 class DirectSensor(Sensor):

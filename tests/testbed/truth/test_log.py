@@ -94,9 +94,9 @@ def test_step_and_run_until() -> None:
         with pytest.raises(SimulationError, match="reset"):
             m.step()
         first = m.reset(seed=4)
-        assert first.time == 0.0 and first.index == 0 and not first.terminated
+        assert first.time == 0.0 and first.index == 0 and "a_m_x" in first.observation
         r = m.step()
-        assert r.index == 1 and r.time == pytest.approx(0.01)
+        assert r.index == 1 and r.time == pytest.approx(0.01) and not r.done
         part = m.run(until=1.0)
         assert part.time[-1] == pytest.approx(1.0)
         full = m.run()
@@ -104,7 +104,7 @@ def test_step_and_run_until() -> None:
         assert np.array_equal(full["V_a"][: len(part.time)], part["V_a"])
         assert np.array_equal(full["a_m_x"][: len(part.time)], part["a_m_x"])  # noise prefix-stable
         last = m.step()
-        assert last.terminated and last.index == len(full.time) - 1
+        assert last.truncated and not last.terminated and last.index == len(full.time) - 1
 
 
 def test_waypoint_following() -> None:
