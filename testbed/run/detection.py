@@ -96,12 +96,36 @@ def condition(
     return lowpass_filter(x, time, lowpass) if lowpass > 0 else x
 
 
-def lowpass_filter(x: np.ndarray, time: np.ndarray, tau: float) -> np.ndarray:
-    """Causal first-order low-pass, ``y_k = y_(k-1) + a (x_k - y_(k-1))``, ``a = h / (tau + h)``.
+def sample_period(time: np.ndarray) -> float:
+    """The time step of a log: its first step (known after two samples, so an on-board
+    implementation has the same number); 1 for a single sample."""
+    return float(time[1] - time[0]) if len(time) > 1 else 1.0
 
-    ``h`` is each sample's own step, so the filter runs sample by sample exactly as on board.
-    It starts at the first finite sample; a non-finite sample stays non-finite in the output
-    (flagged) and leaves the filter state unchanged.
+
+def lowpass_coefficients(time: np.ndarray, tau: float) -> np.ndarray:
+    """Per-sample gains ``a_k = h / (tau + h)`` of :func:`lowpass_filter`.
+
+    On a uniform grid (every step within 1e-9 of the first) every sample uses the first
+    step's gain, as an on-board filter running at a fixed rate does; otherwise each sample
+    uses its own step (the first sample the second's).
+    """
+    t = np.asarray(time, dtype=float)
+    if len(t) < 2:
+        return np.ones(len(t))
+    h0 = sample_period(t)
+    h = np.diff(t)
+    if np.all(np.abs(h - h0) <= 1e-9 * abs(h0)):
+        return np.full(len(t), h0 / (tau + h0))
+    a = h / (tau + h)
+    return np.concatenate(([a[0]], a))
+
+
+def lowpass_filter(x: np.ndarray, time: np.ndarray, tau: float) -> np.ndarray:
+    """Causal first-order low-pass, ``y_k = a_k x_k + (1 - a_k) y_(k-1)``, ``y_(-1) = x_0``.
+
+    The gains are :func:`lowpass_coefficients`. The filter starts at the first finite sample;
+    a non-finite sample stays non-finite in the output (flagged) and leaves the filter state
+    unchanged. The same recursion runs on board, sample by sample, with the same numbers.
 
     Examples
     --------
@@ -111,10 +135,9 @@ def lowpass_filter(x: np.ndarray, time: np.ndarray, tau: float) -> np.ndarray:
     x = np.asarray(x, dtype=float)
     if len(x) == 0:
         return x.copy()
-    h = np.diff(time, prepend=time[0] - (time[1] - time[0] if len(time) > 1 else 1.0))
-    a = h / (tau + h)
-    if np.isfinite(x).all() and np.all(np.abs(a - a[0]) <= 1e-12 * a[0]):
-        a0 = float(a[0])  # uniform grid: the same recursion as one IIR call
+    a = lowpass_coefficients(time, tau)
+    if np.isfinite(x).all() and np.all(a == a[0]):
+        a0 = float(a[0])  # one IIR call: the same recursion, the same rounding
         return lfilter([a0], [1.0, -(1.0 - a0)], x, zi=[(1.0 - a0) * x[0]])[0]
     y = np.empty_like(x)
     state = math.nan
@@ -122,7 +145,9 @@ def lowpass_filter(x: np.ndarray, time: np.ndarray, tau: float) -> np.ndarray:
         if not math.isfinite(xk):
             y[k] = math.nan
             continue
-        state = xk if state != state else ak * xk + (1.0 - ak) * state
+        if state != state:
+            state = xk
+        state = ak * xk + (1.0 - ak) * state
         y[k] = state
     return y
 
@@ -144,8 +169,7 @@ def filtered_alarm(
         stat = np.convolve(exceed.astype(float), np.ones(flt.n), mode="full")[: len(u)] / flt.k
         return alarm & (time >= settling), stat
     assert isinstance(flt, Cusum)
-    dt = float(np.median(np.diff(time))) if len(time) > 1 else 1.0
-    alarm, g = cusum(u, flt.drift, flt.h, dt)
+    alarm, g = cusum(u, flt.drift, flt.h, sample_period(time))
     return alarm & (time >= settling), g / flt.h
 
 

@@ -33,7 +33,7 @@ def test_the_second_model_has_its_own_names_and_binding() -> None:
 def test_its_scenario_passes_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     rc = main(["run", str(ROOT / "scenarios" / "propulsion_blade.yaml"), "--out", str(tmp_path), "--no-plot"])
     assert rc == 0
-    (summary,) = tmp_path.glob("propulsion_blade/*/summary.json")
+    summary = tmp_path / "propulsion_blade" / "latest" / "summary.json"
     s = json.loads(summary.read_text())
     assert s["verdict"]["pass"], s["verdict"]
     assert s["detected"] and s["false_alarms"] == 0 and 0 <= s["detection_delay_s"] < 5.0
