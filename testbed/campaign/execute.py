@@ -193,7 +193,7 @@ class DaskEngine:
                     n_workers=workers or os.cpu_count() or 1,
                     threads_per_worker=1,
                     processes=True,
-                    dashboard_address=None,
+                    dashboard_address=":0",
                 )
                 client = Client(self._cluster)
             else:

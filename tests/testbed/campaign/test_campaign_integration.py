@@ -96,7 +96,7 @@ def test_dask_local_cluster_gives_identical_rows(reduced, reference: CampaignRes
     from distributed import Client, LocalCluster
 
     with (
-        LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster,
+        LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0") as cluster,
         Client(cluster) as client,
     ):
         result = run_campaign(reduced, out=tmp_path / "dask", client=client, progress=False, report=False)
