@@ -180,6 +180,32 @@ class ResidualBank:
         self.compile_seconds = _time.perf_counter() - t0
         self.backend = "c" if self._c is not None else "python"
 
+    def with_parameters(self, changes: Mapping[str, float]) -> ResidualBank:
+        """The same bank with some parameter values changed, without rebuilding anything: the
+        compiled kernel takes its parameters at run time (identification evaluates the bank at
+        many parameter values this way).
+
+        Raises
+        ------
+        SolverError
+            For a name that is not a parameter of the model.
+        """
+        import copy
+
+        params = dict(self.parameters)
+        for k, v in changes.items():
+            if k not in params:
+                raise SolverError(f"unknown parameter '{k}'{did_you_mean(k, params)}")
+            params[k] = float(v)
+        other = copy.copy(self)
+        other.parameters = params
+        other._python_bank = None  # the reference backend reads its parameters when built
+        if self._c is not None:
+            kernel = copy.copy(self._c)
+            kernel.params = np.array([params[k] for k in kernel.parameter_names] or [0.0], dtype=float)
+            other._c = kernel
+        return other
+
     def _cache_key(self, code: str) -> str:
         import hashlib
         import json
