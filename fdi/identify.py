@@ -252,6 +252,8 @@ def identify(
     decimate: int = 10,
     iterations: int = 6,
     informed: float = 0.5,
+    max_shift: float = 3.0,
+    residuals: Sequence[str] | None = None,
     step: float = 1e-3,
     progress: Callable[[str], None] | None = None,
 ) -> Identification:
@@ -280,6 +282,13 @@ def identify(
         Levenberg-Marquardt iterations per stage (two stages: all, then the informed ones).
     informed
         A parameter is informed when its posterior std is below this share of its prior std.
+    max_shift
+        An estimate more than this many prior standard deviations from its prior says the
+        model cannot fit the data with plausible values (a mismatch the parameters should not
+        absorb): such parameters keep their prior and are flagged, and the rest is refitted.
+    residuals
+        The residuals to fit (default: all). Leave out residuals that drift without bound
+        (open-loop integrators): their drift would drive the parameters.
     step
         Finite-difference step, in prior standard deviations.
 
@@ -298,6 +307,11 @@ def identify(
     names = [p for p in params0 if prior_std.get(p, 0.0) > 0 and p in used]
     prob = _Problem(bank, fit, skip, frozenset(wrap), remove_offset, decimate)
     at_prior = prob.residuals(params0)
+    if residuals is not None:
+        unknown = [n for n in residuals if n not in at_prior]
+        if unknown:
+            raise AnalysisError(f"no residual '{unknown[0]}' in the bank{did_you_mean(unknown[0], at_prior)}")
+        at_prior = {n: at_prior[n] for n in residuals}
     prob.calibrate_weights(at_prior)
     if not prob.names:
         raise AnalysisError("no residual is finite and varies on the fit segments: nothing to identify")
@@ -380,6 +394,21 @@ def identify(
     active = ratio < informed
     z, J, its1 = solve(z0, J, active, "informed parameters") if active.any() else (z0, J, 0)
     its2 = 0
+    held: list[str] = []
+
+    def hold_implausible(z: np.ndarray, J: np.ndarray, active: np.ndarray, stage: str) -> tuple:
+        for _ in range(len(names)):
+            shifted = active & (np.abs(z) > max_shift)
+            if not shifted.any():
+                break
+            held.extend(names[j] for j in np.flatnonzero(shifted))
+            active = active & ~shifted
+            z = np.where(active, z, 0.0)
+            if active.any():
+                z, J, _ = solve(z, J, active, stage)
+        return z, J, active
+
+    z, J, active = hold_implausible(z, J, active, "plausible parameters")
     if active.any():
         # re-weight with the noise measured at the estimate (at the prior the weights saw the
         # model mismatch, which makes the data look weaker than they are) and refine
@@ -387,6 +416,12 @@ def identify(
         prob.scale = {n: prob.scale[n] * f for n, f in prob.rescaled_factors.items()}
         J = J * factor[:, None]
         z, J, its2 = solve(z, J, active, "informed parameters, re-weighted")
+        z, J, active = hold_implausible(z, J, active, "plausible parameters, re-weighted")
+    if held:
+        notes.append(
+            f"held at their prior (the fit moved them more than {max_shift:g} prior std: a model "
+            f"mismatch they should not absorb): {', '.join(held)}"
+        )
     Ja = J[:, active]
     post_a = np.linalg.inv(Ja.T @ Ja + np.eye(int(active.sum()))) if active.any() else np.zeros((0, 0))
     _, cost1 = objective(z, active)
