@@ -12,6 +12,8 @@ from collections.abc import Mapping
 import sympy as sp
 from sympy.printing.c import C99CodePrinter
 
+from ..errors import SolverError
+from .ctext import c_double, check_c_expression
 from .ir import Assign, LoopSolve, ScalarSolve, Step, step_outputs
 from .program import BankProgram
 from .pyback import IMPLICIT_FD, IMPLICIT_MAX_ITER, IMPLICIT_THETA, IMPLICIT_TOL, Integrator
@@ -37,18 +39,32 @@ class _Printer(C99CodePrinter):
 
     def _print_sign(self, expr: sp.Expr) -> str:
         a = self._print(expr.args[0])
-        return f"(double)(({a}) > 0) - (double)(({a}) < 0)"
+        return f"((double)(({a}) > 0) - (double)(({a}) < 0))"
 
 
 _PRINTER = _Printer()
 
 
+def _print(expr: sp.Expr) -> str:
+    try:
+        return check_c_expression(_PRINTER.doprint(expr))
+    except NotImplementedError as exc:  # sympy's PrintMethodNotImplementedError
+        raise SolverError(f"no C code for {expr}: {str(exc).splitlines()[0]}") from None
+
+
 def _c(expr: sp.Expr, names: Mapping[str, str]) -> tuple[list[str], str]:
-    """CSE'd C code for ``expr`` with symbols mapped to array slots."""
+    """CSE'd C code for ``expr`` with symbols mapped to array slots.
+
+    Model names never reach the C text: every symbol becomes its slot (``u[k]``, ``p[k]``,
+    ``v[k]``, ``x[k]``) and the printed code is checked (:func:`~.ctext.check_c_expression`).
+    """
+    missing = sorted(str(s) for s in expr.free_symbols if str(s) not in names)
+    if missing:
+        raise SolverError(f"expression {expr} uses {missing}, which have no slot in the bank")
     sub = {s: sp.Symbol(names[str(s)]) for s in expr.free_symbols}
     reps, (red,) = sp.cse([expr.xreplace(sub)], symbols=sp.numbered_symbols("t_"))
-    lines = [f"double {_PRINTER.doprint(k)} = {_PRINTER.doprint(v)};" for k, v in reps]
-    return lines, _PRINTER.doprint(red)
+    lines = [f"double {_print(k)} = {_print(v)};" for k, v in reps]
+    return lines, _print(red)
 
 
 _SOLVE_SYS = r"""static unsigned char solve_sys(int n, sysfn F, sysfn J, const double *u, const double *p, const double *v, double *x0) {
@@ -466,8 +482,8 @@ void bank_run(Bank *s, int n, const double *t, const double *U, const double *p,
                 for g in self.p.generators:
                     val = float(g.guesses.get(un, val))
                 if base == "s->G":
-                    lines.append(f"  s->G[{g0 + k}] = {val!r}; s->GM[{g0 + k}] = {val!r};")
+                    lines.append(f"  s->G[{g0 + k}] = {c_double(val)}; s->GM[{g0 + k}] = {c_double(val)};")
                 else:
-                    lines.append(f"  {base}[{g0 + k}] = {val!r};")
+                    lines.append(f"  {base}[{g0 + k}] = {c_double(val)};")
         lines.append("}")
         return "\n".join(lines)
