@@ -109,9 +109,7 @@ def export_detector(
     k, n = (int(flt.k), int(flt.n)) if pers else (1, 1)
     if not 1 <= k <= n:
         raise ScenarioError(f"detector export: persistence needs 1 <= k <= n, got k={k}, n={n}")
-    drift, h = (
-        (_finite(flt.drift, "drift"), _finite(flt.h, "h")) if isinstance(flt, Cusum) else (0.0, 0.0)
-    )
+    drift, h = (_finite(flt.drift, "drift"), _finite(flt.h, "h")) if isinstance(flt, Cusum) else (0.0, 0.0)
     guard = name.upper() + "_H"
     filt = f"persistence {k} of {n}" if pers else f"CUSUM drift {drift:g} h {h:g}"
     mean = [c_double(table[r][0]) for r in names]
