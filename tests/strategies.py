@@ -65,7 +65,7 @@ def hostile_names(*, max_long: int = 5000) -> st.SearchStrategy[str]:
         st.builds(
             lambda unit, n: unit * n,
             st.sampled_from(["a", "*/", "é", "\\", "?"]),
-            st.integers(1000, max_long),
+            st.integers(min(1000, max_long), max_long),
         ),
     )
 
