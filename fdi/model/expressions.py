@@ -5,11 +5,28 @@ translated node by node into sympy objects. Only numbers, names, ``+ - * / **``,
 and calls to the functions in :data:`FUNCTIONS` are accepted; anything else (attributes,
 subscripts, strings, lambdas, keyword arguments, ...) is rejected with the offending text and
 column. Nothing is ever passed to ``eval`` or ``sympify``.
+
+Limits, each breach an :class:`~fdi.errors.ExpressionError` with its column (never a
+``RecursionError``):
+
+* an equation holds at most :data:`MAX_TEXT` (4,000) characters;
+* sums and products may have any number of terms within that length (``a + b - c + ...``
+  is flattened, not recursed into);
+* everything else nests at most :data:`MAX_DEPTH` (50) levels: parentheses, function calls,
+  unary signs (``- - x`` is two levels) and powers (``x**y**z`` is two levels, since ``**``
+  groups to the right);
+* integer exponents lie within ±:data:`MAX_POWER`, number literals are finite.
+
+The depth is measured on the tokens before :func:`ast.parse` runs, because Python's own parser
+recurses on such nesting and can itself raise ``RecursionError`` or ``MemoryError``.
 """
 
 from __future__ import annotations
 
 import ast
+import io
+import math
+import tokenize
 from dataclasses import dataclass
 
 import sympy as sp
@@ -38,6 +55,9 @@ RESERVED = frozenset(FUNCTIONS) | frozenset(CONSTANTS)
 
 MAX_TEXT = 4000
 MAX_POWER = 64
+MAX_DEPTH = 50
+
+_UNARY_AFTER = frozenset("( [ { , + - * / // % ** @ < > <= >= == != = ~ & | ^ << >>".split())
 
 
 @dataclass(frozen=True)
@@ -71,15 +91,41 @@ class _Translator:
         self.offset = offset
         self.source = source
         self.symbols = symbols
+        self.depth = 0
 
     def fail(self, node: ast.AST | None, message: str) -> ExpressionError:
         col = self.offset + (getattr(node, "col_offset", 0) if node is not None else 0)
-        pointer = " " * col + "^"
-        return ExpressionError(
-            f"{message} at column {col + 1}\n    {self.text}\n    {pointer}", source=self.source
-        )
+        return _error(self.text, col, message, self.source)
 
     def __call__(self, node: ast.AST) -> sp.Expr:
+        self.depth += 1
+        try:
+            if self.depth > 3 * MAX_DEPTH:  # the token scan bounds this (a level costs <= 3 here)
+                raise self.fail(node, f"expression nested deeper than {MAX_DEPTH} levels")
+            return self._translate(node)
+        finally:
+            self.depth -= 1
+
+    def _chain(self, node: ast.BinOp) -> sp.Expr:
+        """A left-leaning chain ``a + b - c ...`` or ``a * b / c ...``, without recursion."""
+        additive = isinstance(node.op, (ast.Add, ast.Sub))
+        family = (ast.Add, ast.Sub) if additive else (ast.Mult, ast.Div)
+        rights: list[tuple[ast.operator, ast.expr]] = []
+        head: ast.expr = node
+        while isinstance(head, ast.BinOp) and isinstance(head.op, family):
+            rights.append((head.op, head.right))
+            head = head.left
+        terms = [self(head)]
+        for op, right in reversed(rights):
+            value = self(right)
+            if isinstance(op, ast.Sub):
+                value = -value
+            elif isinstance(op, ast.Div):
+                value = sp.Pow(value, -1)
+            terms.append(value)
+        return sp.Add(*terms) if additive else sp.Mul(*terms)
+
+    def _translate(self, node: ast.AST) -> sp.Expr:
         if isinstance(node, ast.Expression):
             return self(node.body)
         if isinstance(node, ast.Constant):
@@ -87,6 +133,8 @@ class _Translator:
                 raise self.fail(node, f"only numeric literals are allowed, not {node.value!r}")
             if isinstance(node.value, int):
                 return sp.Integer(node.value)
+            if not math.isfinite(node.value):
+                raise self.fail(node, "number literal out of the floating-point range")
             return sp.Float(node.value)
         if isinstance(node, ast.Name):
             if node.id in CONSTANTS:
@@ -104,17 +152,11 @@ class _Translator:
                 return operand
             raise self.fail(node, f"operator '{type(node.op).__name__}' is not allowed")
         if isinstance(node, ast.BinOp):
-            left, right = self(node.left), self(node.right)
             op = node.op
-            if isinstance(op, ast.Add):
-                return left + right
-            if isinstance(op, ast.Sub):
-                return left - right
-            if isinstance(op, ast.Mult):
-                return left * right
-            if isinstance(op, ast.Div):
-                return left / right
+            if isinstance(op, (ast.Add, ast.Sub, ast.Mult, ast.Div)):
+                return self._chain(node)
             if isinstance(op, ast.Pow):
+                left, right = self(node.left), self(node.right)
                 if right.is_number and (not right.is_real or abs(float(right)) > MAX_POWER):
                     raise self.fail(node, f"exponent {right} is outside the allowed range ±{MAX_POWER}")
                 return left**right
@@ -133,6 +175,52 @@ class _Translator:
                 raise self.fail(node, f"'{name}' takes {arity} argument(s), got {len(node.args)}")
             return func(*(self(a) for a in node.args))  # type: ignore[operator]
         raise self.fail(node, f"'{type(node).__name__}' expressions are not allowed")
+
+
+def _error(full: str, col: int, message: str, source: str) -> ExpressionError:
+    return ExpressionError(f"{message} at column {col + 1}\n    {full}\n    {' ' * col}^", source=source)
+
+
+def _too_deep(text: str) -> int | None:
+    """Column (0-based) where ``text`` nests deeper than :data:`MAX_DEPTH`, or None.
+
+    A single pass over the tokens: every open bracket is a level, and within a bracket each
+    unary sign and each ``**`` nests its operand one level deeper, until a comma or a binary
+    operator other than ``**`` starts a sibling operand.
+    """
+    chains = [0]  # per open bracket: unary signs and powers pending since the last sibling
+    depth = 0  # len(chains) - 1 + sum(chains)
+    prev: str | None = None
+    starts = [0]
+    for line in io.StringIO(text):
+        starts.append(starts[-1] + len(line))
+    try:
+        for tok in tokenize.generate_tokens(io.StringIO(text).readline):
+            if tok.type != tokenize.OP:
+                if tok.type in (tokenize.NAME, tokenize.NUMBER, tokenize.STRING):
+                    prev = "atom"
+                continue
+            s = tok.string
+            if s in "([{":
+                chains.append(0)
+                depth += 1
+            elif s in ")]}":
+                if len(chains) > 1:
+                    depth -= 1 + chains.pop()
+                prev = "atom"
+                continue
+            elif s == "**" or (s in ("-", "+", "~") and (prev is None or prev in _UNARY_AFTER)):
+                chains[-1] += 1
+                depth += 1
+            else:  # a comma or a binary operator: the next operand is a sibling
+                depth -= chains[-1]
+                chains[-1] = 0
+            prev = s
+            if depth > MAX_DEPTH:
+                return starts[tok.start[0] - 1] + tok.start[1]
+    except (tokenize.TokenError, SyntaxError):
+        return None  # unbalanced or malformed: ast.parse reports it with its column
+    return None
 
 
 def _split(text: str, source: str) -> tuple[str, str, int]:
@@ -207,8 +295,13 @@ def _parse_side(full: str, part: str, start: int, source: str, symbols: dict[str
         raise ExpressionError(f"empty side of equation\n    {full}\n    {' ' * start}^", source=source)
     stripped = part.strip()
     lead = start + (len(part) - len(part.lstrip()))
+    deep = _too_deep(stripped)
+    if deep is not None:
+        raise _error(full, lead + deep, f"expression nested deeper than {MAX_DEPTH} levels", source)
     try:
         tree = ast.parse(stripped, mode="eval")
+    except (RecursionError, MemoryError):  # Python's parser gave up (guarded above; kept as a net)
+        raise _error(full, lead, "expression too deeply nested for the parser", source) from None
     except SyntaxError as exc:
         col = lead + (exc.offset or 1) - 1
         raise ExpressionError(
