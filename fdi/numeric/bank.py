@@ -166,15 +166,9 @@ class ResidualBank:
         if backend in ("auto", "c"):
             from . import cback
 
-            if cback.compiler_available():
-                key = self._cache_key(cback.code_version())
-                manifest = cback.load_manifest(key)
-                if manifest is not None:
-                    self._c = cback.CBank.from_manifest(manifest, params)
-                else:
-                    self._c = cback.CBank(self.program, params, integrator)
-                    cback.save_manifest(key, self._c)
-            elif backend == "c":
+            key = self._cache_key(cback.code_version())
+            self._c = cback.kernel(key, lambda: self.program, params, integrator)
+            if self._c is None and backend == "c":
                 raise SolverError("backend 'c' requested but no C compiler (cc/gcc) was found")
         self.inputs: tuple[str, ...] = self._c.inputs if self._c is not None else self.program.inputs
         self.compile_seconds = _time.perf_counter() - t0

@@ -142,6 +142,13 @@ def _hostile_bank(dc_motor: StructuralModel, hostile: str) -> ResidualBank:
 
 
 def _check(tmp: Path, bank: ResidualBank) -> None:
+    program = bank.program
+    states = [f"{g.name}.{s}" for g in program.generators for s in g.state_names]
+    longest = max(len(_c_bytes(n)) for n in (*program.inputs, *program.parameters, *bank.names, *states))
+    if longest > MAX_STRING_BYTES:  # a C99 compiler need not accept such a literal
+        with pytest.raises(SolverError, match="C99 string literals hold at most 4095"):
+            export_c(bank, tmp)
+        return
     out = export_c(bank, tmp)
     c_text = out.source.read_text(encoding="utf-8") + out.header.read_text(encoding="utf-8")
     directives = [ln.strip() for ln in c_text.splitlines() if ln.lstrip().startswith("#")]
