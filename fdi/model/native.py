@@ -27,12 +27,30 @@
       - {id: s1, eq: "y_w = w", group: sensors, fault: true}
 
 Equations are parsed with :mod:`fdi.model.expressions` (a whitelist, never ``eval``).
+
+Names are checked when the file is read (each breach a :class:`~fdi.errors.ModelError` naming
+the key and line):
+
+* the model ``name``: printable text, at most 100 characters;
+* equation ids: 1 to 64 characters from ``A-Z a-z 0-9 _ . -``, not starting with ``.`` or
+  ``-`` (ids name faults and residuals in tables, file names and generated code);
+* variable and derivative names: Python identifiers in NFKC normal form (the form the
+  equation parser sees), at most 64 characters, not reserved (``sin``, ``pi``...) and not
+  starting with ``_``.
+
+A model holds at most :data:`MAX_EQUATIONS` equations (loading costs a few milliseconds of
+sympy work per equation; a progress bar shows on a terminal when it takes over a second).
+The YAML itself is bounded by :mod:`fdi.yamlio` (size, depth, nodes).
 """
 
 from __future__ import annotations
 
+import re
+import unicodedata
 from pathlib import Path
 from typing import Any
+
+from tqdm import tqdm
 
 from ..errors import ExpressionError, ModelError, did_you_mean
 from ..yamlio import YamlDoc, check_mapping, expect_number, load_yaml, parse_yaml
@@ -59,6 +77,32 @@ VAR_SECTIONS = {
     "parameter": Role.PARAMETER,
 }
 VAR_KEYS = ("name", "unit", "range", "description")
+
+#: Largest model a file may hold (equations as written, before differentiation equations).
+MAX_EQUATIONS = 10_000
+MAX_NAME = 64
+MAX_MODEL_NAME = 100
+_EQUATION_ID = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]{0,63}")
+
+
+def _name_problem(name: Any) -> str | None:
+    """Why ``name`` cannot name a variable or derivative, or None."""
+    if not isinstance(name, str) or not name.isidentifier():
+        return "not an identifier"
+    if len(name) > MAX_NAME:
+        return f"longer than {MAX_NAME} characters"
+    if unicodedata.normalize("NFKC", name) != name:
+        return f"not in NFKC normal form (equations would read it as '{unicodedata.normalize('NFKC', name)}')"
+    if name in RESERVED:
+        return "reserved (a function or constant of the equations)"
+    if name.startswith("_"):
+        return "starts with '_'"
+    return None
+
+
+def _short(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
 
 
 def differentiation_equation_name(variable: str) -> str:
@@ -118,13 +162,9 @@ def _variables(doc: YamlDoc, spec: Any) -> dict[str, Variable]:
                     if lo > hi:
                         raise doc.fail(ModelError, (*ipath, "range"), f"empty range [{lo}, {hi}]")
                     rng = (lo, hi)
-            if (
-                not isinstance(name, str)
-                or not name.isidentifier()
-                or name in RESERVED
-                or name.startswith("_")
-            ):
-                raise doc.fail(ModelError, ipath, f"invalid variable name {name!r}")
+            problem = _name_problem(name)
+            if problem:
+                raise doc.fail(ModelError, ipath, f"invalid variable name {_short(name)}: {problem}")
             if name in out:
                 raise doc.fail(ModelError, ipath, f"variable '{name}' is declared twice")
             out[name] = Variable(name=name, role=role, unit=unit, range=rng, description=desc)
@@ -139,8 +179,9 @@ def _derivatives(doc: YamlDoc, spec: Any, variables: dict[str, Variable]) -> dic
     links: dict[str, str] = {}
     for dx, x in spec.items():
         path = ("derivatives", dx)
-        if not isinstance(dx, str) or not dx.isidentifier() or dx in RESERVED:
-            raise doc.fail(ModelError, path, f"invalid derivative name {dx!r}")
+        problem = _name_problem(dx)
+        if problem:
+            raise doc.fail(ModelError, path, f"invalid derivative name {_short(dx)}: {problem}")
         if not isinstance(x, str) or x not in variables:
             hint = did_you_mean(str(x), [n for n, v in variables.items() if v.role is Role.UNKNOWN])
             raise doc.fail(ModelError, path, f"derivative '{dx}' of undeclared variable {x!r}{hint}")
@@ -221,13 +262,52 @@ def _dependent_sets(doc: YamlDoc, spec: Any, ids: set[str]) -> tuple[tuple[str, 
     return tuple(out)
 
 
-def model_from_yaml(doc: YamlDoc, *, base_dir: Path | None = None) -> StructuralModel:
-    """Build a model from a parsed native YAML document (see the module docstring)."""
+def _model_name(doc: YamlDoc, data: dict) -> str:
+    name = data.get("name")
+    if name is None:
+        return Path(doc.source).stem
+    if not isinstance(name, str) or not name or not name.isprintable() or len(name) > MAX_MODEL_NAME:
+        raise doc.fail(
+            ModelError,
+            ("name",),
+            f"the model name must be printable text of 1 to {MAX_MODEL_NAME} characters, got {_short(name)}",
+        )
+    return name
+
+
+def _progress(progress: bool | None, total: int, desc: str) -> Any:
+    """A bar on stderr while loading (None: only on a terminal, once a second has passed)."""
+    return tqdm(
+        total=total,
+        desc=desc[:60],
+        unit=" eq",
+        delay=1.0 if progress is None else 0.0,
+        leave=False,
+        disable=None if progress is None else not progress,
+    )
+
+
+def model_from_yaml(
+    doc: YamlDoc, *, base_dir: Path | None = None, progress: bool | None = None
+) -> StructuralModel:
+    """Build a model from a parsed native YAML document (see the module docstring).
+
+    ``progress``: show a progress bar (None: only when stderr is a terminal).
+    """
     base_dir = base_dir or Path(doc.source).resolve().parent
     data = check_mapping(
         doc, doc.data, (), allowed=TOP_KEYS, required=("equations", "variables"), error=ModelError
     )
-    name = str(data.get("name") or Path(doc.source).stem)
+    name = _model_name(doc, data)
+    eqs_spec = data["equations"]
+    if not isinstance(eqs_spec, list) or not eqs_spec:
+        raise doc.fail(ModelError, ("equations",), "expected a non-empty list of equations")
+    if len(eqs_spec) > MAX_EQUATIONS:
+        raise doc.fail(
+            ModelError,
+            ("equations",),
+            f"{len(eqs_spec):,} equations; a model file holds at most {MAX_EQUATIONS:,}",
+        )
     variables = _variables(doc, data["variables"])
     links = _derivatives(doc, data.get("derivatives"), variables)
     params = _parameters(doc, data.get("parameters"), base_dir)
@@ -237,9 +317,6 @@ def model_from_yaml(doc: YamlDoc, *, base_dir: Path | None = None) -> Structural
         raise doc.fail(ModelError, ("variables", "parameter"), f"no value given for parameter(s) {missing}")
     param_values = {p: params[p] for p in declared_params}
 
-    eqs_spec = data["equations"]
-    if not isinstance(eqs_spec, list) or not eqs_spec:
-        raise doc.fail(ModelError, ("equations",), "expected a non-empty list of equations")
     parsed: dict[str, ParsedEquation] = {}
     equations: list[Equation] = []
     declared: dict[str, tuple[str, ...]] = {}
@@ -247,65 +324,74 @@ def model_from_yaml(doc: YamlDoc, *, base_dir: Path | None = None) -> Structural
     pending: list[tuple[int, dict, ParsedEquation, list[str]]] = []
     domain = {n: v.range for n, v in variables.items()}
     domain.update({p: (val, val) for p, val in param_values.items()})
-    for k, spec in enumerate(eqs_spec):
-        path = ("equations", k)
-        spec = check_mapping(doc, spec, path, allowed=EQ_KEYS, required=("id", "eq"), error=ModelError)
-        eq_id = spec["id"]
-        if not isinstance(eq_id, str) or not eq_id:
-            raise doc.fail(
-                ModelError, (*path, "id"), f"equation id must be a non-empty string, got {eq_id!r}"
+    order = {n: i for i, n in enumerate(variables)}
+    with _progress(progress, len(eqs_spec), f"parsing {name}") as bar:
+        for k, spec in enumerate(eqs_spec):
+            path = ("equations", k)
+            spec = check_mapping(doc, spec, path, allowed=EQ_KEYS, required=("id", "eq"), error=ModelError)
+            eq_id = spec["id"]
+            if not isinstance(eq_id, str) or not _EQUATION_ID.fullmatch(eq_id):
+                raise doc.fail(
+                    ModelError,
+                    (*path, "id"),
+                    f"equation id {_short(eq_id)} is not allowed: ids are 1 to 64 characters from "
+                    "A-Z a-z 0-9 _ . - (not starting with . or -)",
+                )
+            if eq_id in parsed:
+                raise doc.fail(ModelError, (*path, "id"), f"duplicate equation id '{eq_id}'")
+            source = f"{doc.where((*path, 'eq'))} (equation {eq_id})"
+            try:
+                pe = parse_equation(spec["eq"], source=source)
+            except ExpressionError as exc:
+                raise ExpressionError(str(exc)) from None
+            undeclared = sorted(n for n in pe.names if n not in variables)
+            if undeclared:
+                raise doc.fail(
+                    ModelError,
+                    (*path, "eq"),
+                    f"equation {eq_id} uses undeclared variable '{undeclared[0]}'{did_you_mean(undeclared[0], variables)}",
+                )
+            parsed[eq_id] = pe
+            fault = spec.get("fault", False)
+            if not isinstance(fault, bool):
+                raise doc.fail(ModelError, (*path, "fault"), "fault must be true or false")
+            ordered = sorted(pe.names, key=order.__getitem__)
+            unknowns = [n for n in ordered if not variables[n].role.known]
+            knowns = [n for n in ordered if variables[n].role in (Role.MEASURED, Role.INPUT)]
+            if not unknowns:
+                raise doc.fail(ModelError, (*path, "eq"), f"equation {eq_id} has no unknown variable")
+            solv = _solvable(doc, (*path, "solvable"), spec.get("solvable"), eq_id, unknowns)
+            if solv is not None:
+                declared[eq_id] = solv
+            pending.append((k, spec, pe, unknowns))
+            bar.update()
+            equations.append(
+                Equation(
+                    name=eq_id,
+                    unknowns=tuple(unknowns),
+                    knowns=tuple(knowns),
+                    faults=(eq_id,) if fault else (),
+                    solvable=solv,
+                    group=str(spec.get("group", "")),
+                )
             )
-        if eq_id in parsed:
-            raise doc.fail(ModelError, (*path, "id"), f"duplicate equation id '{eq_id}'")
-        source = f"{doc.where((*path, 'eq'))} (equation {eq_id})"
-        try:
-            pe = parse_equation(spec["eq"], source=source)
-        except ExpressionError as exc:
-            raise ExpressionError(str(exc)) from None
-        undeclared = sorted(n for n in pe.names if n not in variables)
-        if undeclared:
-            raise doc.fail(
-                ModelError,
-                (*path, "eq"),
-                f"equation {eq_id} uses undeclared variable '{undeclared[0]}'{did_you_mean(undeclared[0], variables)}",
+        bar.reset(total=len(pending))
+        bar.set_description(f"solvability of {name}")
+        for i, (_, _spec, pe, unknowns) in enumerate(pending):
+            eq = equations[i]
+            bar.update()
+            if eq.name in declared:
+                continue
+            results = {v: isolate(pe.residual, v, domain) for v in unknowns}
+            solvability[eq.name] = results
+            equations[i] = Equation(
+                name=eq.name,
+                unknowns=eq.unknowns,
+                knowns=eq.knowns,
+                faults=eq.faults,
+                solvable=tuple(v for v in unknowns if results[v].solvable),
+                group=eq.group,
             )
-        parsed[eq_id] = pe
-        fault = spec.get("fault", False)
-        if not isinstance(fault, bool):
-            raise doc.fail(ModelError, (*path, "fault"), "fault must be true or false")
-        ordered = [n for n in variables if n in pe.names]
-        unknowns = [n for n in ordered if not variables[n].role.known]
-        knowns = [n for n in ordered if variables[n].role in (Role.MEASURED, Role.INPUT)]
-        if not unknowns:
-            raise doc.fail(ModelError, (*path, "eq"), f"equation {eq_id} has no unknown variable")
-        solv = _solvable(doc, (*path, "solvable"), spec.get("solvable"), eq_id, unknowns)
-        if solv is not None:
-            declared[eq_id] = solv
-        pending.append((k, spec, pe, unknowns))
-        equations.append(
-            Equation(
-                name=eq_id,
-                unknowns=tuple(unknowns),
-                knowns=tuple(knowns),
-                faults=(eq_id,) if fault else (),
-                solvable=solv,
-                group=str(spec.get("group", "")),
-            )
-        )
-    for i, (_, _spec, pe, unknowns) in enumerate(pending):
-        eq = equations[i]
-        if eq.name in declared:
-            continue
-        results = {v: isolate(pe.residual, v, domain) for v in unknowns}
-        solvability[eq.name] = results
-        equations[i] = Equation(
-            name=eq.name,
-            unknowns=eq.unknowns,
-            knowns=eq.knowns,
-            faults=eq.faults,
-            solvable=tuple(v for v in unknowns if results[v].solvable),
-            group=eq.group,
-        )
     used = {n for pe in parsed.values() for n in pe.names}
     for dx, x in links.items():
         if dx not in used:
@@ -338,8 +424,8 @@ def model_from_yaml(doc: YamlDoc, *, base_dir: Path | None = None) -> Structural
         raise ModelError(f"{doc.source}: {exc}") from None
 
 
-def load_native_model(path: str | Path) -> StructuralModel:
-    """Load a native YAML model file.
+def load_native_model(path: str | Path, *, progress: bool | None = None) -> StructuralModel:
+    """Load a native YAML model file (``progress``: see :func:`model_from_yaml`).
 
     Raises
     ------
@@ -347,7 +433,7 @@ def load_native_model(path: str | Path) -> StructuralModel:
         With file, key path and line, for any problem in the file.
     """
     doc = load_yaml(path, error=ModelError)
-    return model_from_yaml(doc, base_dir=Path(path).resolve().parent)
+    return model_from_yaml(doc, base_dir=Path(path).resolve().parent, progress=progress)
 
 
 def native_model_from_text(
