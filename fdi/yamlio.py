@@ -213,8 +213,15 @@ def parse_yaml(
         parts = [getattr(exc, "context", None), getattr(exc, "problem", None)]
         problem = " ".join(p for p in parts if p) or str(exc)
         raise error(f"{where}: malformed YAML: {_one_line(problem)}") from None
-    except (ValueError, TypeError, OverflowError) as exc:  # e.g. 2020-13-45, a 5000-digit int
-        raise error(f"{source}: malformed YAML value: {_one_line(exc)}") from None
+    except (ValueError, TypeError, OverflowError, AttributeError, KeyError, IndexError) as exc:
+        # PyYAML's constructors raise these on values they cannot build: 2020-13-45, a
+        # 5000-digit int, "!!timestamp x", "!!bool maybe"
+        why = (
+            _one_line(exc)
+            if isinstance(exc, (ValueError, OverflowError))
+            else "a value does not match its tag"
+        )
+        raise error(f"{source}: malformed YAML value: {why}") from None
     finally:
         if loader is not None:
             loader.dispose()

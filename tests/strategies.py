@@ -12,6 +12,10 @@ them: ``mutated_documents(valid_scenario_dict)``.
 
 from __future__ import annotations
 
+import contextlib
+import signal
+import threading
+from collections.abc import Iterator
 from typing import Any
 
 import yaml
@@ -187,19 +191,52 @@ def _edit(doc: Any, path: tuple, action: str, value: Any) -> Any:
     return doc
 
 
+_VALUES: list[st.SearchStrategy[Any]] = []  # built once: strategies are costly to validate
+_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
+def _edit_values() -> st.SearchStrategy[Any]:
+    if not _VALUES:
+        _VALUES.append(_values(scalars()))
+    return _VALUES[0]
+
+
 @st.composite
 def mutated_documents(draw: st.DrawFn, base: dict[str, Any], *, max_edits: int = 3) -> str:
     """``base`` with 1..``max_edits`` random edits (set a value, delete, add a key, wrap in a
     list, duplicate a key), dumped as YAML text."""
     doc: Any = base
     for _ in range(draw(st.integers(1, max_edits))):
-        paths = _paths(doc)
+        paths = _paths(doc)[1:] or [()]  # the root itself is the raw-text strategy's job
         path = draw(st.sampled_from(paths))
         action = draw(st.sampled_from(["set", "set", "delete", "extra", "wrap"]))
-        value = draw(_values(scalars()))
+        value = draw(_edit_values())
         doc = _edit(doc, path, action, value)
-    text = yaml.safe_dump(doc, sort_keys=False, allow_unicode=draw(st.booleans()), width=10_000)
-    if draw(st.integers(0, 9)) == 0 and isinstance(doc, dict) and doc:
+    text = yaml.dump(doc, Dumper=_DUMPER, sort_keys=False, allow_unicode=draw(st.booleans()), width=10_000)
+    if draw(st.integers(0, 9)) == 7 and isinstance(doc, dict) and doc:
         key = next(iter(doc))
         text += f"{key}: 1\n"  # a duplicate top-level key
     return text
+
+
+@contextlib.contextmanager
+def watchdog(seconds: int) -> Iterator[None]:
+    """Fail (``TimeoutError``) instead of hanging when the body runs past ``seconds``.
+
+    A guard against hangs only, far above any normal run time (so never a timed test);
+    uses SIGALRM, so it works in the main thread on POSIX and is a no-op elsewhere.
+    """
+    if not hasattr(signal, "SIGALRM") or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def _hung(signum: int, frame: Any) -> None:
+        raise TimeoutError(f"still running after {seconds} s: a hang")
+
+    previous = signal.signal(signal.SIGALRM, _hung)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
