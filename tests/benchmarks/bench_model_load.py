@@ -13,8 +13,10 @@ as one native YAML file. Per size:
 * the whole :func:`fdi.model.load_model` (parsing, sympy solvability of every unknown):
   milliseconds per equation, and its ratio to the smallest size (1.0 = linear).
 
-Then an alias "bomb" (``&a [*b x9]``, 5 levels, 59,049 leaves): PyYAML's ``safe_load`` expands
-it; :mod:`fdi.yamlio` refuses it from its event stream. Medians of ``--repeats`` runs.
+Then an alias "bomb" (``&a [*b x9]``, 5 levels, 59,049 leaves). Baseline: the previous
+loader's steps, ``yaml.compose`` + ``yaml.safe_load`` + recording the line of every key path
+(:func:`naive_lines`), which expands each alias; :mod:`fdi.yamlio` refuses the document from
+its event stream. Medians of ``--repeats`` runs.
 """
 
 from __future__ import annotations
@@ -63,6 +65,19 @@ def bomb(levels: int) -> str:
     return "\n".join(rows) + "\n"
 
 
+def naive_lines(node: yaml.Node, path: tuple = (), lines: dict | None = None) -> dict:
+    """The previous loader's line map: every key path, aliases expanded."""
+    lines = {} if lines is None else lines
+    lines.setdefault(path, node.start_mark.line + 1)
+    if isinstance(node, yaml.MappingNode):
+        for k, v in node.value:
+            naive_lines(v, (*path, k.value), lines)
+    elif isinstance(node, yaml.SequenceNode):
+        for i, v in enumerate(node.value):
+            naive_lines(v, (*path, i), lines)
+    return lines
+
+
 def median_seconds(fn, repeats: int) -> float:
     times = []
     for _ in range(repeats):
@@ -108,7 +123,12 @@ def main() -> None:
                   f"{full:.2f} | {per:.2f} | {per / first:.2f} |")  # fmt: skip
     print()
     text = bomb(5)
-    base = median_seconds(lambda: yaml.safe_load(text), args.repeats)
+
+    def previous() -> None:
+        naive_lines(yaml.compose(text, Loader=yaml.SafeLoader))
+        yaml.safe_load(text)
+
+    base = median_seconds(previous, args.repeats)
 
     def refuse() -> None:
         try:
@@ -118,7 +138,7 @@ def main() -> None:
         raise AssertionError("the bomb was not refused")
 
     ours = median_seconds(refuse, args.repeats)
-    print(f"alias bomb ({len(text)} bytes, 5 levels of 9): PyYAML safe_load {base:.3f} s; "
+    print(f"alias bomb ({len(text)} bytes, 5 levels of 9): previous loader {base:.3f} s; "
           f"fdi.yamlio refuses in {ours * 1e3:.2f} ms ({base / ours:.0f}x)")  # fmt: skip
 
 
