@@ -31,9 +31,10 @@ Equations are parsed with :mod:`fdi.model.expressions` (a whitelist, never ``eva
 Names are checked when the file is read (each breach a :class:`~fdi.errors.ModelError` naming
 the key and line):
 
-* the model ``name``: printable text, at most 100 characters;
-* equation ids: 1 to 64 characters from ``A-Z a-z 0-9 _ . -``, not starting with ``.`` or
-  ``-`` (ids name faults and residuals in tables, file names and generated code);
+* the model ``name`` and equation ids: portable names, characters from ``A-Z a-z 0-9 _ . -``
+  not starting with ``.`` or ``-``, at most 100 (model) or 64 (ids) characters: they name
+  cache files, faults and residuals in tables and generated code (free text belongs in
+  ``description``);
 * variable and derivative names: Python identifiers in NFKC normal form (the form the
   equation parser sees), at most 64 characters, not reserved (``sin``, ``pi``...) and not
   starting with ``_``.
@@ -83,6 +84,7 @@ MAX_EQUATIONS = 10_000
 MAX_NAME = 64
 MAX_MODEL_NAME = 100
 _EQUATION_ID = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]{0,63}")
+_MODEL_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.\-]{0,99}")
 
 
 def _name_problem(name: Any) -> str | None:
@@ -266,11 +268,12 @@ def _model_name(doc: YamlDoc, data: dict) -> str:
     name = data.get("name")
     if name is None:
         return Path(doc.source).stem
-    if not isinstance(name, str) or not name or not name.isprintable() or len(name) > MAX_MODEL_NAME:
+    if not isinstance(name, str) or not _MODEL_NAME.fullmatch(name):
         raise doc.fail(
             ModelError,
             ("name",),
-            f"the model name must be printable text of 1 to {MAX_MODEL_NAME} characters, got {_short(name)}",
+            f"model name {_short(name)} is not allowed: 1 to {MAX_MODEL_NAME} characters from "
+            "A-Z a-z 0-9 _ . - (not starting with . or -); free text goes in 'description'",
         )
     return name
 

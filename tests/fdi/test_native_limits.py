@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import shutil
 import subprocess
 from pathlib import Path
@@ -24,14 +25,6 @@ ROOT = Path(__file__).resolve().parents[2]
 DC_MOTOR = (ROOT / "fdi" / "models" / "examples" / "dc_motor.yaml").read_text(encoding="utf-8")
 
 
-def _model(*, name: str = "m", eq_id: str = "e1", var: str = "x") -> str:
-    return (
-        f"name: {name!r}\n"
-        f"variables: {{unknown: [{var!r}], measured: [y, z]}}\n"
-        f'equations: [{{id: {eq_id!r}, eq: "y = 2*{var}"}}, {{id: e2, eq: "z = {var} + 1"}}]\n'
-    ).replace("\\", "\\\\")
-
-
 @settings(max_examples=200, deadline=None)
 @given(hostile_names(max_long=300))
 def test_hostile_equation_ids_are_refused_at_load_time(eq_id: str) -> None:
@@ -50,11 +43,14 @@ def _quoted(s: str) -> str:
     return '"' + "".join(c if c.isalnum() or c in " _.-*/?#" else f"\\U{ord(c):08x}" for c in s) + '"'
 
 
-@pytest.mark.parametrize("bad", ["x\ny", "a\0b", "\x1b[2J", "n" * 101, ""])
-def test_model_names_are_printable_text(bad: str) -> None:
+@pytest.mark.parametrize(
+    "bad", ["dc */ int evil; /* motor", "x\ny", "a\0b", "\x1b[2J", "../up", "n" * 101, "", "-m", "a b"]
+)
+def test_model_names_are_portable(bad: str) -> None:
     text = f"name: {_quoted(bad)}\nvariables: {{unknown: [x], measured: [y]}}\nequations: [{{id: e, eq: 'y = x'}}]\n"
-    with pytest.raises(ModelError, match="printable text of 1 to 100 characters"):
+    with pytest.raises(ModelError, match=r"model name .* is not allowed: 1 to 100 characters"):
         native_model_from_text(text)
+    assert native_model_from_text(text.replace(_quoted(bad), "fixed-wing_v2.1")).name == "fixed-wing_v2.1"
 
 
 @pytest.mark.parametrize(
@@ -74,14 +70,19 @@ def test_variable_names(var: str, why: str) -> None:
 
 
 @pytest.mark.skipif(compiler() is None or shutil.which("nm") is None, reason="no cc/nm")
-def test_codegen_of_the_reported_model_name_defines_no_symbol(tmp_path, capsys) -> None:
-    """End to end: the issue's ``name: "dc */ int evil; /* motor"`` through ``testbed codegen``."""
+def test_codegen_of_hostile_bank_file_names_defines_no_symbol(tmp_path) -> None:
+    """End to end through ``testbed codegen``: a bank file's residual names are free text."""
     path = tmp_path / "motor.yaml"
-    path.write_text(DC_MOTOR.replace("name: dc_motor", 'name: "dc */ int evil; /* motor"'), encoding="utf-8")
+    path.write_text(DC_MOTOR, encoding="utf-8")
     model = load_model(path)
-    assert model.name == "dc */ int evil; /* motor"  # printable: accepted, escaped on output
     gens = [g for s in mso_sets(model) for g in residual_generators(model, s) if g.valid]
-    write_bank_spec(model, gens, tmp_path / "motor.bank.json")
+    bank_file = tmp_path / "motor.bank.json"
+    write_bank_spec(model, gens, bank_file)
+    data = json.loads(bank_file.read_text(encoding="utf-8"))
+    hostile = ["dc */ int evil; /* motor", "x\n#error injected", 'q??/"; int evil2; "']
+    for entry, name in zip(data["generators"], hostile, strict=False):
+        entry["name"] = name
+    bank_file.write_text(json.dumps(data), encoding="utf-8")
     assert main(["codegen", str(path), "--out", str(tmp_path / "c")]) == 0
     obj = tmp_path / "bank.o"
     flags = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-c"]
