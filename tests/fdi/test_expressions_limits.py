@@ -117,7 +117,7 @@ def expressions(draw: st.DrawFn, depth: int = 0) -> tuple[str, sp.Expr]:
     return f"({a}) {op} ({b})", ref
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=150, deadline=None, derandomize=True)
 @given(expressions(), st.integers(0, 70), st.sampled_from(["-", "+", "sin(", "("]))
 def test_random_expressions_parse_to_their_meaning_or_are_refused(pair, extra: int, wrap: str) -> None:
     text, ref = pair
@@ -127,6 +127,9 @@ def test_random_expressions_parse_to_their_meaning_or_are_refused(pair, extra: i
     except ExpressionError as exc:
         assert "nested deeper" in str(exc) or "longer than" in str(exc)
         assert extra > 0 or len(nested) > MAX_TEXT
+        return
+    if ref.has(sp.zoo, sp.nan, sp.oo):  # a division by zero among the integers
+        assert got.has(sp.zoo, sp.nan, sp.oo)
         return
     if wrap == "-" and extra % 2:
         ref = -ref

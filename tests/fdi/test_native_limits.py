@@ -25,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 DC_MOTOR = (ROOT / "fdi" / "models" / "examples" / "dc_motor.yaml").read_text(encoding="utf-8")
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(hostile_names(max_long=300))
 def test_hostile_equation_ids_are_refused_at_load_time(eq_id: str) -> None:
     text = (

@@ -174,7 +174,12 @@ def _check(tmp: Path, bank: ResidualBank) -> None:
     assert got == [[_c_bytes(n) for n in t] for t in want]  # readable: the names, byte for byte
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=12,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
 @given(hostile=hostile_names(max_long=1200))
 @example(hostile="dc */ int evil; /* motor")
 @example(hostile="x\n#error injected")

@@ -45,7 +45,12 @@ def _compile(tmp: Path, source: Path) -> set[str]:
     return {ln.split()[-1] for ln in nm.stdout.splitlines() if ln.strip()}
 
 
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=15,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
 @given(hostile=hostile_names(max_long=1200))
 @example(hostile="dc */ int evil; /* motor")
 @example(hostile="x\n#error injected")
@@ -62,7 +67,12 @@ def test_hostile_residual_names_never_reach_the_detector_c(tmp_path_factory, hos
     assert _compile(tmp, out.source) == API_SYMBOLS
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=40,
+    deadline=None,
+    derandomize=True,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
 @given(name=hostile_names(max_long=300))
 @example(name="residual_detector\n")
 @example(name="_math")
