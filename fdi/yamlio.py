@@ -61,7 +61,7 @@ _EXPONENT = re.compile(r"[-+]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)[eE][-+]?[0-9]+")
 _BaseLoader: type = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when available
 
 
-class _Loader(_BaseLoader):  # type: ignore[misc, valid-type]
+class _Loader(_BaseLoader):
     """The safe loader (libyaml's when installed) with YAML 1.2 exponent floats."""
 
 
@@ -177,7 +177,7 @@ def _walk(loader: Any, node: yaml.Node, path: KeyPath, lines: dict[KeyPath, int]
             _walk(loader, item, sub, lines, checked)
 
 
-def _one_line(text: str) -> str:
+def _one_line(text: object) -> str:
     return " ".join(str(text).split())
 
 

@@ -106,7 +106,7 @@ def export_detector(
         raise ScenarioError(f"detector export: the log rate must be > 0, got {rate:g}")
     cap = math.ceil(live * rate) + 2
     pers = isinstance(flt, Persistence)
-    k, n = (int(flt.k), int(flt.n)) if pers else (1, 1)
+    k, n = (int(flt.k), int(flt.n)) if isinstance(flt, Persistence) else (1, 1)
     if not 1 <= k <= n:
         raise ScenarioError(f"detector export: persistence needs 1 <= k <= n, got k={k}, n={n}")
     drift, h = (_finite(flt.drift, "drift"), _finite(flt.h, "h")) if isinstance(flt, Cusum) else (0.0, 0.0)
