@@ -14,11 +14,10 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from fdi.numeric import ResidualBank
+from testbed.config import Scenario
+from testbed.config.campaign import Campaign
 from testbed.run.bank import FdiSetup, build_fdi, fdi_parameters
 from testbed.run.isolation import Hypothesis, hypotheses
-from testbed.scenario import Scenario
-
-from .config import Campaign
 
 
 @dataclass
@@ -36,7 +35,7 @@ class WorkerSetup:
         k = (parameter_seed, scenario.fdi.parameter_error)
         if k not in self.units:
             base = self.fdi
-            values, factors = fdi_parameters(scenario, base.model, parameter_seed)
+            values, factors = fdi_parameters(scenario, base.model, parameter_seed, base.declared)
             bank = ResidualBank(
                 base.model,
                 base.generators,
@@ -57,6 +56,6 @@ def worker_setup(campaign: Campaign) -> WorkerSetup:
     if _SETUP and _SETUP[0].key == key:
         return _SETUP[0]
     fdi = build_fdi(campaign.base, seed=0)
-    setup = WorkerSetup(key=key, fdi=fdi, hypotheses=hypotheses(fdi.model))
+    setup = WorkerSetup(key=key, fdi=fdi, hypotheses=hypotheses(fdi.model, fdi.declared))
     _SETUP[:] = [setup]
     return setup

@@ -26,10 +26,10 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from fdi.errors import ScenarioError
 from fdi.numeric.ctext import c_double, check_c_identifier
 from fdi.numeric.export import write_files
-from testbed.scenario import Cusum, Persistence, ThresholdPolicy
+from testbed.config import Cusum, Persistence, ThresholdPolicy
+from testbed.errors import ScenarioError
 
 from .calibration import Calibration
 

@@ -5,9 +5,13 @@ from __future__ import annotations
 
 import pytest
 
-from fdi.errors import ModelError, ScenarioError
+from fdi.errors import ModelError, TestbedError
 from fdi.yamlio import YamlLimits, load_yaml, parse_yaml
 from testbed.cli import main
+
+
+class DocError(TestbedError, ValueError):
+    """The caller's error class (the loader raises whatever class it is given)."""
 
 
 def _bomb(levels: int, width: int = 9) -> str:
@@ -18,8 +22,8 @@ def _bomb(levels: int, width: int = 9) -> str:
 
 
 def _fails(text: str, match: str, **kw) -> str:
-    with pytest.raises(ScenarioError, match=match) as info:
-        parse_yaml(text, "in.yaml", error=ScenarioError, **kw)
+    with pytest.raises(DocError, match=match) as info:
+        parse_yaml(text, "in.yaml", error=DocError, **kw)
     message = str(info.value)
     assert "\n" not in message and message.startswith("in.yaml")
     return message
@@ -33,7 +37,7 @@ def test_alias_bomb_is_refused_before_it_expands() -> None:
 
 
 def test_alias_budget_and_recursive_aliases() -> None:
-    ok = parse_yaml("base: &b {k: 1, d: 2}\nx: *b\ny: [*b, *b]\n", "in.yaml", error=ScenarioError)
+    ok = parse_yaml("base: &b {k: 1, d: 2}\nx: *b\ny: [*b, *b]\n", "in.yaml", error=DocError)
     assert ok.data["y"] == [{"k": 1, "d": 2}] * 2
     many = "a: &a 1\nb: [" + ", ".join(["*a"] * 101) + "]\n"
     _fails(many, "more than 100 aliases")
@@ -48,14 +52,14 @@ def test_duplicate_keys_name_both_lines() -> None:
         r"flight\.wind\.north: duplicate key 'north' \(first at line 2\)",
     )
     _fails("1: a\n0x1: b\n", "duplicate key")  # the same integer spelled twice
-    assert parse_yaml("a: 1\nb: {a: 2}\n", "in.yaml", error=ScenarioError).data == {"a": 1, "b": {"a": 2}}
+    assert parse_yaml("a: 1\nb: {a: 2}\n", "in.yaml", error=DocError).data == {"a": 1, "b": {"a": 2}}
 
 
 def test_depth_is_bounded() -> None:
     _fails("x:\n  " + "- " * 5000 + "1\n", "nested deeper than 64 levels")
     _fails("a: " + "[" * 5000 + "]" * 5000, "nested|nesting")
     ok = "a: " + "[" * 63 + "]" * 63
-    assert parse_yaml(ok, "in.yaml", error=ScenarioError).data["a"] is not None
+    assert parse_yaml(ok, "in.yaml", error=DocError).data["a"] is not None
 
 
 def test_size_and_node_count_are_bounded(tmp_path) -> None:
@@ -91,7 +95,7 @@ def test_yaml_1_2_exponent_floats() -> None:
     doc = parse_yaml(
         "a: 1e-3\nb: 6.4e6\nc: 1.0e5\nd: -.5E+2\ne: '1e3'\nf: e5\ng: 1e\nh: 1.5\n",
         "in.yaml",
-        error=ScenarioError,
+        error=DocError,
     )
     assert doc.data == {
         "a": 0.001,
@@ -106,10 +110,10 @@ def test_yaml_1_2_exponent_floats() -> None:
 
 
 def test_lines_and_messages_unchanged() -> None:
-    doc = parse_yaml("a:\n  b: [1, 2]\n  c: {d: 3}\n", "in.yaml", error=ScenarioError)
+    doc = parse_yaml("a:\n  b: [1, 2]\n  c: {d: 3}\n", "in.yaml", error=DocError)
     assert doc.lines[("a",)] == 1 and doc.line(("a", "b", 1)) == 2 and doc.line(("a", "c", "d", "e")) == 3
     assert doc.where(("a", "c", "d")) == "in.yaml:3: a.c.d"
-    assert str(doc.fail(ScenarioError, ("a", "b"), "bad")) == "in.yaml:2: a.b: bad"
+    assert str(doc.fail(DocError, ("a", "b"), "bad")) == "in.yaml:2: a.b: bad"
 
 
 @pytest.mark.parametrize(

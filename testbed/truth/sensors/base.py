@@ -16,14 +16,16 @@ noise does not depend on the other sensors, on the faults or on where a run stop
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Annotated, ClassVar
 
 import numpy as np
 from scipy.signal import lfilter
 
-from fdi.errors import ScenarioError, did_you_mean
+from fdi.errors import did_you_mean
+from testbed.errors import ScenarioError
+from testbed.fields import Spec, check_fields
 
 from ..faults.base import SensorFault
 
@@ -32,15 +34,12 @@ from ..faults.base import SensorFault
 class ErrorModel:
     """Error of one term: white-noise std, turn-on bias std, optional bias correlation time."""
 
-    noise: float
-    bias: float
-    bias_tau: float | None = None
+    noise: Annotated[float, Spec(ge=0, unit="term unit", doc="white-noise standard deviation")]
+    bias: Annotated[float, Spec(ge=0, unit="term unit", doc="turn-on bias standard deviation")]
+    bias_tau: Annotated[float | None, Spec(gt=0, unit="s", doc="bias correlation time (Gauss-Markov)")] = None
 
     def __post_init__(self) -> None:
-        if not (self.noise >= 0 and self.bias >= 0):
-            raise ScenarioError("sensor noise and bias must be >= 0")
-        if self.bias_tau is not None and not self.bias_tau > 0:
-            raise ScenarioError("sensor bias_tau must be > 0")
+        check_fields(self)
 
 
 @dataclass(frozen=True)
@@ -48,16 +47,13 @@ class SensorSpec:
     """Configuration of one sensor: its rate, delay and the error model of each term."""
 
     name: str
-    rate: float
+    rate: Annotated[float, Spec(gt=0, unit="Hz", doc="sample rate, at most the log rate")]
     errors: tuple[tuple[str, ErrorModel], ...]
-    delay: float = 0.0
+    delay: Annotated[float, Spec(ge=0, le=2, unit="s", doc="measurement delay")] = 0.0
 
     def __post_init__(self) -> None:
         cls = sensor_type(self.name)
-        if not self.rate > 0:
-            raise ScenarioError(f"sensor '{self.name}': rate must be > 0")
-        if self.delay < 0:
-            raise ScenarioError(f"sensor '{self.name}': delay must be >= 0")
+        check_fields(self)
         terms = [t for t, _ in self.errors]
         if sorted(terms) != sorted(cls.terms):
             raise ScenarioError(f"sensor '{self.name}': error terms must be {', '.join(cls.terms)}")
@@ -169,6 +165,55 @@ class Sensor(ABC):
         hold = np.floor(log_t * self.spec.rate + 1e-9).astype(np.intp)
         hold = np.minimum(hold, n_s - 1)
         return {c: values[c][hold] for c in self.channels}, biases
+
+
+class SensorStream:
+    """One sensor read online, log sample by log sample, equal to :meth:`Sensor.measure`.
+
+    The error sequences (and every fault's random draws) are drawn up front for the whole
+    configured flight from the same streams :meth:`Sensor.measure` uses; each new sensor
+    sample is computed from the derived truth row it looks at (``truth_row(i)``, one-element
+    arrays) with the same arithmetic, so the online and the batch measurements are the same
+    numbers.
+    """
+
+    def __init__(
+        self,
+        sensor: Sensor,
+        log_rate: float,
+        duration: float,
+        rng: np.random.Generator,
+        faults: Sequence[tuple[str, SensorFault, np.random.Generator]] = (),
+    ) -> None:
+        self.sensor = sensor
+        self.log_rate = log_rate
+        self.t = sensor.sample_times(duration)
+        self.errors, self.biases = sensor.draw_errors(len(self.t), rng)
+        delay = sensor.spec.delay
+        self.idx = np.floor(np.maximum(self.t - delay, 0.0) * log_rate + 1e-9).astype(np.intp).tolist()
+        self.faults = [(ch, f.stream(self.t, frng)) for ch, f, frng in faults]
+        self.samples: dict[str, list[float]] = {c: [] for c in sensor.channels}
+        self._zero = np.zeros(1, dtype=np.intp)
+
+    def at(self, k: int, truth_row: Callable[[int], Mapping[str, np.ndarray]]) -> dict[str, float]:
+        """The channels as logged at log sample ``k`` (the newest sensor sample, held)."""
+        rate = self.sensor.spec.rate
+        j = min(int(np.floor(k / self.log_rate * rate + 1e-9)), len(self.t) - 1)
+        s = self.sensor
+        while len(self.samples[s.channels[0]]) <= j:
+            n = len(self.samples[s.channels[0]])
+            truth = truth_row(self.idx[n])
+            ideal = s.ideal(truth, self._zero)
+            corrupted = {term: ideal[term] + self.errors[term][n : n + 1] for term in s.terms}
+            values = s.to_channels(corrupted, truth, self._zero)
+            out = {c: float(values[c][0]) for c in s.channels}
+            for channel, fault in self.faults:
+                out[channel] = fault(n, out[channel])
+            for channel in s.wrapped:
+                out[channel] = float(np.angle(np.exp(1j * np.array([out[channel]])))[0])
+            for c in s.channels:
+                self.samples[c].append(out[c])
+        return {c: self.samples[c][j] for c in s.channels}
 
 
 class DirectSensor(Sensor):

@@ -16,11 +16,11 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, example, given, settings
 
-from fdi.errors import ScenarioError
 from fdi.testing.cdriver import compiler
+from testbed.config import Cusum, Persistence, ThresholdPolicy
+from testbed.errors import ScenarioError
 from testbed.run.calibration import Calibration, ResidualCalibration
 from testbed.run.export import API_SYMBOLS, export_detector
-from testbed.scenario import Cusum, Persistence, ThresholdPolicy
 from tests.strategies import hostile_names
 
 pytestmark = pytest.mark.skipif(compiler() is None or shutil.which("nm") is None, reason="no cc/nm")

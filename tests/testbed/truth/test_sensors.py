@@ -104,11 +104,11 @@ def test_gps_has_its_own_error_terms() -> None:
 
 
 def test_sensor_config_is_validated() -> None:
-    from fdi.errors import ScenarioError
+    from testbed.errors import ScenarioError
 
     with pytest.raises(ScenarioError, match=r"unknown sensor 'gpss'.*did you mean 'gps'"):
         SensorSpec("gpss", 5.0, ())
-    with pytest.raises(ScenarioError, match="noise and bias must be >= 0"):
+    with pytest.raises(ScenarioError, match=r"ErrorModel.noise: must be >= 0, got -1"):
         ErrorModel(noise=-1.0, bias=0.0)
     with pytest.raises(ScenarioError, match="error terms must be"):
         SensorSpec("gps", 5.0, (("north", ErrorModel(0.1, 0.1)),))
