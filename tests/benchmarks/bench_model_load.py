@@ -16,7 +16,7 @@ as one native YAML file. Per size:
 Then an alias "bomb" (``&a [*b x9]``, 5 levels, 59,049 leaves). Baseline: the previous
 loader's steps, ``yaml.compose`` + ``yaml.safe_load`` + recording the line of every key path
 (:func:`naive_lines`), which expands each alias; :mod:`fdi.yamlio` refuses the document from
-its event stream. Medians of ``--repeats`` runs.
+its event stream. Medians of ``--repeats`` runs, in CPU seconds of the process.
 """
 
 from __future__ import annotations
@@ -79,11 +79,12 @@ def naive_lines(node: yaml.Node, path: tuple = (), lines: dict | None = None) ->
 
 
 def median_seconds(fn, repeats: int) -> float:
+    """CPU seconds of this process (single-threaded work; robust to other load on the machine)."""
     times = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn()
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return statistics.median(times)
 
 
@@ -97,7 +98,7 @@ def main() -> None:
     )
     print(f"commit {commit.stdout.strip() or '?'}, {platform.node()}, {platform.processor() or platform.machine()}, "
           f"Python {platform.python_version()}, PyYAML {yaml.__version__} (libyaml: {yaml.__with_libyaml__}), "
-          f"no random draws (seed not applicable), medians of {args.repeats}")  # fmt: skip
+          f"no random draws (seed not applicable), CPU seconds, medians of {args.repeats}")  # fmt: skip
     print()
     print(
         "| equations | file [kB] | YAML: fdi.yamlio [s] | YAML: PyYAML baseline [s] | ratio | load_model [s] | ms / equation | vs smallest |"
