@@ -10,8 +10,9 @@ as one native YAML file. Per size:
 * the YAML stage, :func:`fdi.yamlio.load_yaml` (libyaml events pass for the bounds, compose,
   duplicate-key walk, construct) against the previous implementation's baseline, pure-Python
   ``yaml.compose`` plus ``yaml.safe_load`` of the same text;
-* the whole :func:`fdi.model.load_model` (parsing, sympy solvability of every unknown):
-  milliseconds per equation, and its ratio to the smallest size (1.0 = linear).
+* the whole :func:`fdi.model.load_model` (parsing, sympy solvability of every unknown), from
+  a cleared sympy cache: milliseconds per equation, and its ratio to the smallest size
+  (1.0 = linear).
 
 Then an alias "bomb" (``&a [*b x9]``, 5 levels, 59,049 leaves). Baseline: the previous
 loader's steps, ``yaml.compose`` + ``yaml.safe_load`` + recording the line of every key path
@@ -34,6 +35,7 @@ ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
 import yaml  # noqa: E402
+from sympy.core.cache import clear_cache  # noqa: E402
 
 from fdi.errors import ModelError  # noqa: E402
 from fdi.model import load_model  # noqa: E402
@@ -117,7 +119,7 @@ def main() -> None:
 
             ours = median_seconds(lambda path=path: load_yaml(path, error=ModelError), args.repeats)
             base = median_seconds(baseline, args.repeats)
-            full = median_seconds(lambda path=path: load_model(path), args.repeats)
+            full = median_seconds(lambda path=path: (clear_cache(), load_model(path)), args.repeats)
             per = 1e3 * full / n
             first = first or per
             print(f"| {n:,} | {len(text.encode()) / 1e3:.0f} | {ours:.3f} | {base:.3f} | {base / ours:.1f}x | "
