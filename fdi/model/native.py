@@ -25,14 +25,24 @@
         solvable: [dI, I]            # optional var_s; default derived with sympy and reported
       - {id: e2, eq: "J*dw = K*I - b*w", group: mechanical}
       - {id: s1, eq: "y_w = w", group: sensors, fault: true}
+    sensor_candidates:               # optional: unknowns that could be measured, and the price
+      I: {cost: 2, note: "shunt on the armature"}
+      dw: 5                          # a bare number is the cost
+      w: {}                          # cost 1
 
 Equations are parsed with :mod:`fdi.model.expressions` (a whitelist, never ``eval``).
+
+``sensor_candidates`` marks where :func:`fdi.placement.sensor_placement` may add sensors; the
+same section, alone in a file, is a candidates file (:func:`load_sensor_candidates`). A
+candidate must be a declared unknown or derivative (not a known signal or parameter), its
+cost a number >= 0; the allowed keys of an entry are ``cost`` and ``note``.
 """
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from ..errors import ExpressionError, ModelError, did_you_mean
 from ..yamlio import YamlDoc, check_mapping, expect_number, load_yaml, parse_yaml
@@ -40,6 +50,9 @@ from .expressions import RESERVED, ParsedEquation, parse_equation
 from .solve import Isolation, isolate
 from .structural import Equation, StructuralModel
 from .symbolic import Role, SymbolicData, Variable
+
+if TYPE_CHECKING:  # pragma: no cover
+    from ..placement import SensorCandidate
 
 TOP_KEYS = (
     "name",
@@ -50,6 +63,7 @@ TOP_KEYS = (
     "equations",
     "notes",
     "dependent_sets",
+    "sensor_candidates",
 )
 EQ_KEYS = ("id", "eq", "group", "fault", "solvable", "description", "note")
 VAR_SECTIONS = {
@@ -59,6 +73,8 @@ VAR_SECTIONS = {
     "parameter": Role.PARAMETER,
 }
 VAR_KEYS = ("name", "unit", "range", "description")
+CANDIDATE_KEYS = ("cost", "note")
+CANDIDATES_FILE_KEYS = ("sensor_candidates", "name", "description")
 
 
 def differentiation_equation_name(variable: str) -> str:
@@ -323,6 +339,11 @@ def model_from_yaml(doc: YamlDoc, *, base_dir: Path | None = None) -> Structural
             Equation(name=dname, unknowns=(x, dx), derivative_of=(x, dx), group="differentiation")
         )
     dependent = _dependent_sets(doc, data.get("dependent_sets"), set(parsed))
+    if "sensor_candidates" in data:
+        kinds = {n: f"a {v.role.value} variable" for n, v in variables.items()}
+        sensor_candidates_from_yaml(
+            doc, data["sensor_candidates"], [n for n, v in variables.items() if not v.role.known], kinds
+        )
     symbolic = SymbolicData(
         variables=variables,
         equations=parsed,
@@ -355,6 +376,92 @@ def native_model_from_text(
 ) -> StructuralModel:
     """Load a native model from YAML text (tests, notebooks)."""
     return model_from_yaml(parse_yaml(text, source, error=ModelError), base_dir=Path(base_dir))
+
+
+def sensor_candidates_from_yaml(
+    doc: YamlDoc,
+    spec: Any,
+    unknowns: Sequence[str],
+    kinds: Mapping[str, str] | None = None,
+    *,
+    path: tuple = ("sensor_candidates",),
+) -> tuple[SensorCandidate, ...]:
+    """Read a ``sensor_candidates`` mapping (``variable: cost`` or ``variable: {cost, note}``).
+
+    Parameters
+    ----------
+    doc : YamlDoc
+        The parsed file, for ``file:line: key`` messages.
+    spec : Any
+        The section's value.
+    unknowns : sequence of str
+        The model's unknowns (derivatives included): the only allowed candidates.
+    kinds : mapping of str to str, optional
+        Role of other declared names ("measured", "parameter", ...), for the message.
+
+    Raises
+    ------
+    ModelError
+        For a non-mapping section, a name that is not an unknown (with a near-miss
+        suggestion), an unknown entry key, or a cost that is not a number >= 0.
+    """
+    from ..placement import SensorCandidate  # lazy: fdi.placement imports fdi.model
+
+    if spec is None:
+        return ()
+    if not isinstance(spec, dict):
+        raise doc.fail(ModelError, path, "expected a mapping 'variable: cost' or 'variable: {cost, note}'")
+    known = set(unknowns)
+    out = []
+    for name, entry in spec.items():
+        ipath = (*path, name)
+        if not isinstance(name, str) or name not in known:
+            role = (kinds or {}).get(str(name))
+            what = f"is {role}, not an unknown" if role else "is not an unknown of the model"
+            raise doc.fail(
+                ModelError, ipath, f"sensor candidate '{name}' {what}{did_you_mean(str(name), unknowns)}"
+            )
+        note = ""
+        if isinstance(entry, dict):
+            entry = check_mapping(doc, entry, ipath, allowed=CANDIDATE_KEYS, error=ModelError)
+            cost = entry.get("cost", 1.0)
+            note = entry.get("note", "")
+            if not isinstance(note, str):
+                raise doc.fail(ModelError, (*ipath, "note"), f"note must be text, got {note!r}")
+            cpath = (*ipath, "cost")
+        else:
+            cost, cpath = (1.0 if entry is None else entry), ipath
+        value = expect_number(doc, cost, cpath, error=ModelError)
+        if not 0.0 <= value < float("inf"):
+            raise doc.fail(ModelError, cpath, f"sensor cost must be a finite number >= 0, got {value:g}")
+        out.append(SensorCandidate(name, value, note))
+    return tuple(out)
+
+
+def load_sensor_candidates(path: str | Path, model: StructuralModel) -> tuple[SensorCandidate, ...]:
+    """The ``sensor_candidates`` of a native model file or of a candidates file, for ``model``.
+
+    A candidates file holds only ``sensor_candidates`` (and optionally ``name`` and
+    ``description``); a model file may hold the section among its other keys. Returns an
+    empty tuple when the section is absent.
+
+    Raises
+    ------
+    ModelError
+        With file, line and key, for any problem (see :func:`sensor_candidates_from_yaml`).
+    """
+    doc = load_yaml(path, error=ModelError)
+    data = doc.data
+    if not isinstance(data, dict):
+        raise doc.fail(ModelError, (), "expected a mapping with a 'sensor_candidates' section")
+    if "equations" not in data:
+        check_mapping(
+            doc, data, (), allowed=CANDIDATES_FILE_KEYS, required=("sensor_candidates",), error=ModelError
+        )
+    kinds = {v: "a known signal" for v in model.knowns}
+    if model.symbolic is not None:
+        kinds.update({n: f"a {v.role.value} variable" for n, v in model.symbolic.variables.items()})
+    return sensor_candidates_from_yaml(doc, data.get("sensor_candidates"), model.unknowns, kinds)
 
 
 def write_native_model(model: StructuralModel, path: str | Path, *, description: str = "") -> None:

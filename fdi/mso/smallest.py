@@ -17,7 +17,7 @@ Definition 2) and every differentiation equation is matched to its integrated va
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -53,6 +53,9 @@ class SmallestMSOSearch:
     exclude_dependent : bool
         Exclude MSOs containing a whole declared dependent set (their residual is identically
         zero); see ``dependent_sets`` in the native model format.
+    row_costs : mapping of int to float, optional
+        Objective weight of a row when chosen (default 1 for every row: the smallest MSO);
+        sensor placement weighs candidate sensor rows by their price.
     """
 
     def __init__(
@@ -63,6 +66,7 @@ class SmallestMSOSearch:
         rows: Iterable[int] | None = None,
         time_limit: float = 60.0,
         exclude_dependent: bool = True,
+        row_costs: Mapping[int, float] | None = None,
     ) -> None:
         self.model = model
         self.valid_only = valid_only
@@ -150,6 +154,9 @@ class SmallestMSOSearch:
         self._engine = PSOEngine(model)
         self.cost = np.zeros(nvar)
         self.cost[oy : oy + nr] = 1.0
+        for r, w in (row_costs or {}).items():
+            if r in ri:
+                self.cost[oy + ri[r]] = float(w)
         self.lb = np.zeros(nvar)
         self.ub = np.ones(nvar)
         if valid_only:

@@ -32,6 +32,18 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="list residual generators: every (MSO, residual) pair when the MSOs can be enumerated "
         "(else the fault-driven candidates), or the test-selected bank",
     )
+    p.add_argument(
+        "--sensor-placement",
+        action="store_true",
+        help="minimal sets of new sensors for full detectability and maximal isolability, with cost and "
+        "gain, structurally (--causality mixed or int) and with valid residual generators",
+    )
+    p.add_argument(
+        "--candidates",
+        metavar="FILE",
+        help="sensor candidates for --sensor-placement: a YAML file with a 'sensor_candidates' section "
+        "(default: the model file's section, else every unknown at cost 1)",
+    )
     p.set_defaults(func=run)
 
 
@@ -94,6 +106,8 @@ def run(args: argparse.Namespace) -> int:
     from fdi.analysis import analyze
     from fdi.model import load_model
 
+    if args.sensor_placement or args.candidates:
+        return _sensor_placement(args)
     model = load_model(args.model)
     report = analyze(
         model,
@@ -139,4 +153,53 @@ def run(args: argparse.Namespace) -> int:
                 )
         for p in data.get("plots", []):
             print(f"wrote {p}")
+    return 0
+
+
+#: sensor sets listed per goal and basis by --sensor-placement (cheapest first)
+PLACEMENT_LIMIT = 20
+
+
+def _sensor_placement(args: argparse.Namespace) -> int:
+    """``--sensor-placement``: structural and realizable placement for both goals."""
+    from pathlib import Path
+
+    from fdi.errors import AnalysisError
+    from fdi.model import load_model
+    from fdi.model.native import load_sensor_candidates
+    from fdi.placement import PlacementOracle, compare_placements, sensor_candidates, sensor_placement
+
+    if not args.sensor_placement:
+        raise AnalysisError("--candidates needs --sensor-placement")
+    if args.causality == "der":
+        raise AnalysisError("sensor placement works in mixed or int causality (--causality mixed|int)")
+    model = load_model(args.model)
+    source = "every unknown, cost 1"
+    cands = None
+    if args.candidates:
+        cands, source = load_sensor_candidates(args.candidates, model), str(args.candidates)
+    elif Path(args.model).suffix in (".yaml", ".yml"):
+        cands = load_sensor_candidates(args.model, model) or None
+        source = f"{args.model}: sensor_candidates" if cands else source
+    cands = sensor_candidates(model, cands)
+    oracle = PlacementOracle(model, cands)
+    progress = not args.json and sys.stderr.isatty()
+    data: dict = {
+        "model": model.name,
+        "candidates_source": source,
+        "candidates": [c.to_dict() for c in cands],
+    }
+    text = [f"sensor placement on {model.name}: {len(cands)} candidate locations ({source})"]
+    for goal in ("detectability", "isolability"):
+        kw = {"goal": goal, "oracle": oracle, "limit": PLACEMENT_LIMIT, "progress": progress}
+        structural = sensor_placement(model, cands, basis=args.causality, **kw)
+        realizable = sensor_placement(model, cands, basis="realizable", **kw)
+        comparison = compare_placements(structural, realizable)
+        data[goal] = {
+            args.causality: structural.to_dict(),
+            "realizable": realizable.to_dict(),
+            "comparison": comparison.to_dict(),
+        }
+        text += ["", structural.summary(), realizable.summary(), comparison.summary()]
+    print(json.dumps(data, indent=1) if args.json else "\n".join(text))
     return 0
