@@ -473,6 +473,47 @@ def _cover_ilp(
     return frozenset(chosen)
 
 
+def _product_covers(
+    families: Sequence[Sequence[frozenset[str]]], cost: Mapping[str, float], cap: int
+) -> list[frozenset[str]] | None:
+    """Every minimal cover, cheapest first, by a product over the families; None beyond ``cap``."""
+    fams = [f for f in families if frozenset() not in f]
+    if any(not f for f in fams):
+        return []
+    covers = [frozenset[str]()]
+    for f in sorted(fams, key=len):
+        grown: list[frozenset[str]] = []
+        for c in covers:
+            grown.extend([c] if any(t <= c for t in f) else [c | t for t in f])
+        covers = list(_minimal(grown))
+        if len(covers) > cap:
+            return None
+    return sorted(covers, key=lambda c: (_cost(c, cost), len(c), sorted(c)))
+
+
+class _Covers:
+    """The next cheapest minimal cover of the families that is not accepted yet.
+
+    Small instances are enumerated once per family list (a product, exact and fast); large
+    ones go to the covering ILP with no-good cuts on the accepted covers.
+    """
+
+    def __init__(self, cost: Mapping[str, float], cap: int = 2000) -> None:
+        self.cost, self.cap = cost, cap
+        self._key: int | None = None
+        self._list: list[frozenset[str]] | None = None
+
+    def next(
+        self, families: Sequence[Sequence[frozenset[str]]], accepted: Sequence[frozenset[str]]
+    ) -> frozenset[str] | None:
+        if self._key != len(families):  # families are only ever added
+            self._key, self._list = len(families), _product_covers(families, self.cost, self.cap)
+        if self._list is None:
+            return _cover_ilp(families, self.cost, accepted)
+        done = set(accepted)
+        return next((c for c in self._list if c not in done), None)
+
+
 def cover_sets(
     families: Sequence[Sequence[frozenset[str]]],
     cost: Mapping[str, float],
@@ -492,14 +533,15 @@ def cover_sets(
     ([['a', 'c'], ['b']], True)
     """
     out: list[frozenset[str]] = []
+    source = _Covers(cost)
     while limit is None or len(out) < limit:
-        s = _cover_ilp(families, cost, out)
+        s = source.next(families, out)
         if s is None:
             return out, True
         if objective == "cheapest" and out and _cost(s, cost) > _cost(out[0], cost) * (1 + 1e-9) + 1e-12:
             return out, True
         out.append(s)
-    return out, _cover_ilp(families, cost, out) is None
+    return out, source.next(families, out) is None
 
 
 def _cost(s: Iterable[str], cost: Mapping[str, float]) -> float:
@@ -862,8 +904,9 @@ def _lazy_covers(
     requirements are implied by the others and never need a family.
     """
     out: list[frozenset[str]] = []
+    source = _Covers(oracle.cost)
     while limit is None or len(out) < limit:
-        s = _cover_ilp(list(families.values()), oracle.cost, out)
+        s = source.next(list(families.values()), out)
         if s is None:
             return out, True
         if (
@@ -879,7 +922,7 @@ def _lazy_covers(
         failed.sort(key=lambda r: bool(r.decoupled))  # detection first: the strongest
         for r in failed[:batch]:
             families[r] = requirement_family(oracle, r, basis)
-    return out, _cover_ilp(list(families.values()), oracle.cost, out) is None
+    return out, source.next(list(families.values()), out) is None
 
 
 @dataclass(frozen=True)

@@ -340,7 +340,7 @@ def model_from_yaml(doc: YamlDoc, *, base_dir: Path | None = None) -> Structural
         )
     dependent = _dependent_sets(doc, data.get("dependent_sets"), set(parsed))
     if "sensor_candidates" in data:
-        kinds = {n: f"a {v.role.value} variable" for n, v in variables.items()}
+        kinds = {n: _role_phrase(v.role) for n, v in variables.items()}
         sensor_candidates_from_yaml(
             doc, data["sensor_candidates"], [n for n, v in variables.items() if not v.role.known], kinds
         )
@@ -376,6 +376,10 @@ def native_model_from_text(
 ) -> StructuralModel:
     """Load a native model from YAML text (tests, notebooks)."""
     return model_from_yaml(parse_yaml(text, source, error=ModelError), base_dir=Path(base_dir))
+
+
+def _role_phrase(role: Role) -> str:
+    return f"{'an' if role.value[0] in 'aeiou' else 'a'} {role.value} variable"
 
 
 def sensor_candidates_from_yaml(
@@ -460,7 +464,7 @@ def load_sensor_candidates(path: str | Path, model: StructuralModel) -> tuple[Se
         )
     kinds = {v: "a known signal" for v in model.knowns}
     if model.symbolic is not None:
-        kinds.update({n: f"a {v.role.value} variable" for n, v in model.symbolic.variables.items()})
+        kinds.update({n: _role_phrase(v.role) for n, v in model.symbolic.variables.items()})
     return sensor_candidates_from_yaml(doc, data.get("sensor_candidates"), model.unknowns, kinds)
 
 
