@@ -776,6 +776,30 @@ class _Evaluator:
         )
 
 
+def sensor_gains(
+    model: StructuralModel,
+    candidates: Mapping[str, float] | Iterable[str | SensorCandidate] | None = None,
+    *,
+    oracle: PlacementOracle | None = None,
+    progress: bool = False,
+) -> tuple[SensorGain, ...]:
+    """What each candidate sensor adds on its own: newly detectable faults and isolable pairs.
+
+    Examples
+    --------
+    >>> from fdi.model.structural import model_from_rows
+    >>> m = model_from_rows([["x1"], ["x1", "x2"]], faults={0: "f1", 1: "f2"})
+    >>> [(g.sensor, g.detectable["mixed"], g.isolable_pairs["mixed"]) for g in sensor_gains(m)]
+    [('x1', ('f1',), 1), ('x2', ('f1', 'f2'), 0)]
+    """
+    cands = sensor_candidates(model, candidates)
+    if oracle is None or oracle.model is not model or oracle.candidates != cands:
+        oracle = PlacementOracle(model, cands)
+    ev = _Evaluator(oracle)
+    bar = tqdm(cands, desc="sensor gains", delay=2.0, disable=not progress, leave=False)
+    return tuple(ev.sensor_set(frozenset([c.variable])).per_sensor[0] for c in bar)
+
+
 # ---------------------------------------------------------------------------------- placement
 def sensor_placement(
     model: StructuralModel,
@@ -851,7 +875,8 @@ def sensor_placement(
     unreachable = tuple(r for r in pending if not oracle.holds(r, everything, basis))
     active = [r for r in pending if r not in unreachable]
     families: dict[Requirement, tuple[frozenset[str], ...]] = {}
-    batch = 3 if basis == "realizable" else 8  # a realizable family costs one ILP per member
+    # mixed families are cheap (few singletons outside M+), a realizable one costs an ILP per member
+    batch = {"mixed": len(active), "int": 8, "realizable": 3}[basis]
     sets, complete = _lazy_covers(oracle, active, basis, families, objective, limit, batch)
     ev = _Evaluator(oracle)
     out = []
@@ -920,7 +945,7 @@ def _lazy_covers(
             out.append(s)
             continue
         failed.sort(key=lambda r: bool(r.decoupled))  # detection first: the strongest
-        for r in failed[:batch]:
+        for r in failed[: max(1, batch)]:
             families[r] = requirement_family(oracle, r, basis)
     return out, source.next(list(families.values()), out) is None
 
@@ -1004,5 +1029,6 @@ __all__ = [
     "requirements",
     "sensor_candidates",
     "sensor_equation_name",
+    "sensor_gains",
     "sensor_placement",
 ]
