@@ -594,6 +594,9 @@ class SensorSet:
         Per causality, isolable ordered pairs gained over the model as it is.
     per_sensor : tuple of SensorGain
         Each sensor on its own.
+    needed_for : dict of str to tuple of Requirement
+        Per sensor, the requirements (among those whose families were computed) that the set
+        without it misses: why the sensor is in the set.
     realizable : bool or None
         True if every requirement the set is meant to serve gets a valid residual generator
         (None: not checked).
@@ -612,6 +615,7 @@ class SensorSet:
     realizable: bool | None = None
     served: int | None = None
     unserved: tuple[Requirement, ...] = ()
+    needed_for: Mapping[str, tuple[Requirement, ...]] = field(default_factory=dict)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -621,7 +625,10 @@ class SensorSet:
             "detectable": {k: list(v) for k, v in self.detectable.items()},
             "isolable_pairs": dict(self.isolable_pairs),
             "isolable_pairs_gained": dict(self.gain),
-            "per_sensor": [g.to_dict() for g in self.per_sensor],
+            "per_sensor": [
+                {**g.to_dict(), "needed_for": [r.to_dict() for r in self.needed_for.get(g.sensor, ())]}
+                for g in self.per_sensor
+            ],
             "realizable": self.realizable,
             "served_by_valid_generators": self.served,
             "unserved_by_valid_generators": [r.to_dict() for r in self.unserved],
@@ -719,9 +726,11 @@ class SensorPlacement:
                 gains = ", ".join(f"{k} +{v}" for k, v in g.isolable_pairs.items())
                 found = sorted(set().union(*g.detectable.values())) if g.detectable else []
                 what = f" ({notes[g.sensor]})" if notes.get(g.sensor) else ""
+                need = s.needed_for.get(g.sensor, ())
                 lines.append(
                     f"      {g.sensor}{what}, cost {g.cost:g}, alone: pairs {gains}"
                     + (f"; detects {', '.join(found)}" if found else "")
+                    + (f"; needed for {_labels(need, 6)}" if need else "")
                 )
         if len(self.sets) > max_sets:
             lines.append(f"    ... {len(self.sets) - max_sets} more (see --json)")
@@ -882,6 +891,13 @@ def sensor_placement(
     out = []
     for s in sets:
         rep = ev.sensor_set(s)
+        needed = {
+            x: tuple(
+                r for r, f in families.items() if any(t <= s for t in f) and not any(t <= s - {x} for t in f)
+            )
+            for x in rep.sensors
+        }
+        rep = replace(rep, needed_for=needed)
         if basis == "realizable":
             rep = replace(rep, realizable=True, served=len(active))
         elif check_realizable:
