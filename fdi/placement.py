@@ -1009,6 +1009,8 @@ class PlacementComparison:
                 f"realizable placement = {self.structural.basis} placement (every set gives valid generators)"
             )
         lines = [f"realizable placement differs from {self.structural.basis} placement:"]
+        if set(self.structural.sensor_sets) == set(self.realizable.sensor_sets):
+            lines.append("  the same sets, and each gives valid generators for what it serves")
         for s in self.without_valid_generator:
             lines.append(f"  {{{', '.join(s)}}} gives no valid residual generator for some requirement")
         for s in self.realizable_only:
