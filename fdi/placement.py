@@ -756,9 +756,9 @@ class _Evaluator:
             m = add_sensors(self.oracle.model, sorted(sensors))
             out = {}
             for c in ("mixed", "int"):
-                plus = overdetermined_rows(m, causality=c)  # type: ignore[arg-type]
+                plus = overdetermined_rows(m, causality=c)
                 det = tuple(f for f in m.faults if any(r in plus for r in m.fault_equations[f]))
-                out[c] = (det, isolability(m, causality=c).n_isolable_pairs)  # type: ignore[arg-type]
+                out[c] = (det, isolability(m, causality=c).n_isolable_pairs)
             self._cache[sensors] = out
         return self._cache[sensors]
 
