@@ -283,13 +283,24 @@ class PlacementOracle:
             self._search = SmallestMSOSearch(self.full, valid_only=True, time_limit=self.time_limit)
         forbid = set(self.full.fault_equations.get(req.decoupled, ())) if req.decoupled else set()
         forbid |= {r for x, r in self.sensor_row.items() if x not in sensors}
-        self.ilp_solves += 1
-        sol = self._search.solve(any_of=sorted(self.fault_rows(req.fault)), forbid=sorted(forbid))
+        sol = self._solve(self._search, req, any_of=sorted(self.fault_rows(req.fault)), forbid=sorted(forbid))
         if sol is None:
             self._failed.setdefault(req, []).append(sensors)
             return False
         self._record(sol.equations)
         return True
+
+    def _solve(self, search: SmallestMSOSearch, req: Requirement, **kw: Any) -> Any:
+        """One ILP solve; reaching the time limit is an error, never a silent "infeasible"."""
+        self.ilp_solves += 1
+        t0 = time.perf_counter()
+        sol = search.solve(**kw)
+        if sol is None and time.perf_counter() - t0 >= 0.99 * self.time_limit:
+            raise AnalysisError(
+                f"the valid-generator ILP for {req.label} reached its {self.time_limit:g} s limit; "
+                "raise PlacementOracle(time_limit=...) or give fewer candidates"
+            )
+        return sol
 
     def _record(self, rows: frozenset[int]) -> frozenset[str]:
         inverse = {r: x for x, r in self.sensor_row.items()}
@@ -318,8 +329,7 @@ class PlacementOracle:
         forbid = sorted(self.fault_rows(req.decoupled)) if req.decoupled else []
         found: list[frozenset[str]] = []
         while True:
-            self.ilp_solves += 1
-            sol = search.solve(any_of=sorted(self.fault_rows(req.fault)), forbid=forbid)
+            sol = self._solve(search, req, any_of=sorted(self.fault_rows(req.fault)), forbid=forbid)
             if sol is None:
                 break
             used = self._record(sol.equations)
