@@ -1,0 +1,166 @@
+"""Deciding placement requirements: DM tests for the structural bases, the valid-MSO ILP for
+the realizable one, and the families of minimal sensor sets per requirement.
+
+References
+----------
+M. Krysander and E. Frisk, "Sensor placement for fault diagnosis", IEEE Trans. SMC-A 38(6),
+2008 (detectability of a fault in M+, isolability as detectability with a fault decoupled).
+E. Frisk et al., "Diagnosability analysis considering causal interpretations for differential
+constraints", IEEE Trans. SMC-A 42(5), 2012 (integral causality).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+from ..diagnosability import overdetermined_rows
+from ..errors import AnalysisError
+from ..model.structural import StructuralModel
+from ..mso.smallest import SmallestMSOSearch
+from .requirements import Basis, Requirement, SensorCandidate, add_sensors
+from .sets import minimal, minimal_true_sets
+
+
+class PlacementOracle:
+    """Decides requirements on the model with every candidate sensor appended (rows cached).
+
+    Parameters
+    ----------
+    model : StructuralModel
+    candidates : sequence of SensorCandidate
+    time_limit : float
+        Seconds per ILP solve of the realizable basis (a generous bound, not a budget).
+    """
+
+    def __init__(
+        self, model: StructuralModel, candidates: Sequence[SensorCandidate], *, time_limit: float = 120.0
+    ) -> None:
+        self.model = model
+        self.candidates = tuple(candidates)
+        self.cost = {c.variable: float(c.cost) for c in self.candidates}
+        self.full = add_sensors(model, [c.variable for c in self.candidates])
+        n = model.n_equations
+        self.sensor_row = {c.variable: n + k for k, c in enumerate(self.candidates)}
+        self.base_rows = frozenset(range(n))
+        self.time_limit = time_limit
+        self._memo: dict[tuple[Requirement, frozenset[str], str], bool] = {}
+        self._search: SmallestMSOSearch | None = None
+        #: valid MSOs found so far: (rows, sensors used); each serves many requirements
+        self.valid_msos: list[tuple[frozenset[int], frozenset[str]]] = []
+        self._failed: dict[Requirement, list[frozenset[str]]] = {}
+        self.ilp_solves = 0
+
+    def fault_rows(self, fault: str) -> frozenset[int]:
+        return frozenset(self.model.fault_equations[fault])
+
+    def rows(self, req: Requirement, sensors: Iterable[str]) -> set[int]:
+        """Rows of ``M + sensors`` without the decoupled fault's equations."""
+        rows = set(self.base_rows) | {self.sensor_row[x] for x in sensors}
+        if req.decoupled:
+            rows -= self.fault_rows(req.decoupled)
+        return rows
+
+    def holds(self, req: Requirement, sensors: Iterable[str], basis: Basis) -> bool:
+        """True if ``req`` is met with ``sensors`` added, on ``basis``."""
+        s = frozenset(sensors)
+        key = (req, s, basis)
+        if key not in self._memo:
+            self._memo[key] = (
+                self._realizable(req, s) if basis == "realizable" else self._structural(req, s, basis)
+            )
+        return self._memo[key]
+
+    def _structural(self, req: Requirement, sensors: frozenset[str], basis: str) -> bool:
+        plus = overdetermined_rows(self.full, self.rows(req, sensors), basis)  # type: ignore[arg-type]
+        return any(r in plus for r in self.fault_rows(req.fault))
+
+    def _serves(self, rows: frozenset[int], req: Requirement) -> bool:
+        if not rows & self.fault_rows(req.fault):
+            return False
+        return not (req.decoupled and rows & self.fault_rows(req.decoupled))
+
+    def _realizable(self, req: Requirement, sensors: frozenset[str]) -> bool:
+        for rows, used in self.valid_msos:
+            if used <= sensors and self._serves(rows, req):
+                return True
+        if any(sensors <= bad for bad in self._failed.get(req, ())):
+            return False
+        if not self._structural(req, sensors, "int"):
+            return False  # a valid generator is integrally causal
+        if self._search is None:
+            self._search = SmallestMSOSearch(self.full, valid_only=True, time_limit=self.time_limit)
+        forbid = set(self.full.fault_equations.get(req.decoupled, ())) if req.decoupled else set()
+        forbid |= {r for x, r in self.sensor_row.items() if x not in sensors}
+        sol = self._solve(self._search, req, any_of=sorted(self.fault_rows(req.fault)), forbid=sorted(forbid))
+        if sol is None:
+            self._failed.setdefault(req, []).append(sensors)
+            return False
+        self._record(sol.equations)
+        return True
+
+    def _solve(self, search: SmallestMSOSearch, req: Requirement, **kw: Any) -> Any:
+        """One ILP solve; reaching the time limit is an error, never a silent "infeasible"."""
+        self.ilp_solves += 1
+        t0 = time.perf_counter()
+        sol = search.solve(**kw)
+        if sol is None and time.perf_counter() - t0 >= 0.99 * self.time_limit:
+            raise AnalysisError(
+                f"the valid-generator ILP for {req.label} reached its {self.time_limit:g} s limit; "
+                "raise PlacementOracle(time_limit=...) or give fewer candidates"
+            )
+        return sol
+
+    def _record(self, rows: frozenset[int]) -> frozenset[str]:
+        inverse = {r: x for x, r in self.sensor_row.items()}
+        used = frozenset(inverse[r] for r in rows if r in inverse)
+        self.valid_msos.append((frozenset(rows), used))
+        return used
+
+    def realizable_family(self, req: Requirement) -> tuple[frozenset[str], ...]:
+        """Every minimal sensor set giving ``req`` a valid residual generator.
+
+        Each optimum of the priced valid-MSO program is inclusion-minimal in its sensors
+        (a sensor costs more than any number of model rows); a no-good cut on its sensors
+        excludes it and its supersets, and the program is solved again until infeasible.
+        """
+        if not self._structural(req, frozenset(self.sensor_row), "int"):
+            return ()
+        if self.holds(req, (), "realizable"):
+            return (frozenset(),)
+        positive = [c for c in self.cost.values() if c > 0]
+        tie = 1e-3 * (min(positive) if positive else 1.0)
+        weight = (self.full.n_equations + 1) / tie
+        row_costs = {r: weight * (self.cost[x] + tie) + 1.0 for x, r in self.sensor_row.items()}
+        search = SmallestMSOSearch(
+            self.full, valid_only=True, time_limit=self.time_limit, row_costs=row_costs
+        )
+        forbid = sorted(self.fault_rows(req.decoupled)) if req.decoupled else []
+        found: list[frozenset[str]] = []
+        while True:
+            sol = self._solve(search, req, any_of=sorted(self.fault_rows(req.fault)), forbid=forbid)
+            if sol is None:
+                break
+            used = self._record(sol.equations)
+            if not used:  # pragma: no cover - excluded by the check above
+                return (frozenset(),)
+            found.append(used)
+            self._memo[(req, used, "realizable")] = True
+            search.add_cut([self.sensor_row[x] for x in used])
+        return minimal(found)
+
+
+def requirement_family(oracle: PlacementOracle, req: Requirement, basis: Basis) -> tuple[frozenset[str], ...]:
+    """The minimal sensor sets meeting ``req`` on ``basis`` (empty tuple: unreachable)."""
+    if basis == "realizable":
+        return oracle.realizable_family(req)
+    universe = [c.variable for c in oracle.candidates]
+    plus = overdetermined_rows(oracle.full, oracle.rows(req, ()), basis)
+    inside = {v for r in plus for v in oracle.full.equations[r].unknowns}
+    outside = [x for x in universe if x not in inside]
+    if basis == "mixed":
+        # A sensor on an unknown of M+ lies in the span of M+ in the transversal matroid
+        # whose circuits are the MSO sets: it never frees a coloop, alone or with others.
+        universe = outside
+    return minimal_true_sets(universe, lambda s: oracle.holds(req, s, basis), singles=outside)
