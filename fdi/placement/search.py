@@ -122,7 +122,7 @@ def sensor_placement(
     families: dict[Requirement, tuple[frozenset[str], ...]] = {}
     # mixed families are cheap (few singletons outside M+), a realizable one costs an ILP per member
     batch = {"mixed": len(active), "int": 8, "realizable": 3}[basis]
-    sets, complete = _lazy_covers(oracle, active, basis, families, objective, limit, batch)
+    sets, complete = _lazy_covers(oracle, active, basis, families, objective, limit, batch, progress)
     ev = SetEvaluator(oracle)
     out = []
     for s in sets:
@@ -171,6 +171,7 @@ def _lazy_covers(
     objective: Objective,
     limit: int | None,
     batch: int = 8,
+    progress: bool = False,
 ) -> tuple[list[frozenset[str]], bool]:
     """Minimal covers of every active requirement, with families computed only when needed.
 
@@ -182,24 +183,32 @@ def _lazy_covers(
     """
     out: list[frozenset[str]] = []
     source = Covers(oracle.cost)
-    while limit is None or len(out) < limit:
-        s = source.next(list(families.values()), out)
-        if s is None:
-            return out, True
-        if (
-            objective == "cheapest"
-            and out
-            and cost_of(s, oracle.cost) > cost_of(out[0], oracle.cost) * (1 + 1e-9)
-        ):
-            return out, True
-        failed = [r for r in active if r not in families and not oracle.holds(r, s, basis)]
-        if not failed:
-            out.append(s)
-            continue
-        failed.sort(key=lambda r: bool(r.decoupled))  # detection first: the strongest
-        for r in failed[: max(1, batch)]:
-            families[r] = requirement_family(oracle, r, basis)
-    return out, source.next(list(families.values()), out) is None
+    bar = tqdm(
+        desc=f"placement ({basis}): families", unit=" family", delay=2.0, disable=not progress, leave=False
+    )
+    try:
+        while limit is None or len(out) < limit:
+            s = source.next(list(families.values()), out)
+            if s is None:
+                return out, True
+            if (
+                objective == "cheapest"
+                and out
+                and cost_of(s, oracle.cost) > cost_of(out[0], oracle.cost) * (1 + 1e-9)
+            ):
+                return out, True
+            failed = [r for r in active if r not in families and not oracle.holds(r, s, basis)]
+            if not failed:
+                out.append(s)
+                bar.set_postfix(sets=len(out))
+                continue
+            failed.sort(key=lambda r: bool(r.decoupled))  # detection first: the strongest
+            for r in failed[: max(1, batch)]:
+                families[r] = requirement_family(oracle, r, basis)
+                bar.update(1)
+        return out, source.next(list(families.values()), out) is None
+    finally:
+        bar.close()
 
 
 def compare_placements(structural: SensorPlacement, realizable: SensorPlacement) -> PlacementComparison:
