@@ -7,7 +7,7 @@ it is fault-free and solvable for ``x`` (``var_s = {x}``: the measured signal is
 
 * ``detect f``: fault ``f`` is detectable in ``M + S``;
 * ``isolate f from g``: ``f`` is detectable in ``M + S`` without the equations of ``g``
-  (Krysander and Frisk 2008, Theorem 2; the paper's Fig. 1 reading of isolability).
+  (Krysander and Frisk 2008; the paper's Fig. 1 reading of isolability).
 
 A requirement is therefore described by its *family*, the inclusion-minimal sensor sets that
 meet it, and a sensor set meets a goal iff it contains a member of every family. Three bases
@@ -26,12 +26,17 @@ decide "detectable":
 
 Families on the structural bases come from the dualize-and-advance enumeration of the minimal
 true sets of a monotone predicate (Gunopulos et al. 2003) over the DM-based tests; single
-sensors are tried first, which is all Krysander and Frisk's Theorem 3 needs for a model with
-no under-determined part. Realizable families come from the integer program of valid MSOs
-with priced sensor rows, each optimum cut off with a no-good cut on its sensors. A goal's
-sensor sets are the optima of a small covering ILP, enumerated in nondecreasing cost with
-no-good cuts; for the realizable basis the covering starts from the (weaker) integral
-families and replaces a family by its realizable one only when a proposed set fails it.
+sensors are tried first, which is all a model with no under-determined part needs in mixed
+causality (Krysander and Frisk 2008). Realizable families come from the integer program of
+valid MSOs with priced sensor rows, each optimum cut off with a no-good cut on its sensors.
+A goal's sensor sets are minimal covers of the families, in nondecreasing cost; families are
+computed lazily, only for the requirements that a proposed cover misses
+(:mod:`fdi.placement.search`).
+
+Modules, in pipeline order: :mod:`~fdi.placement.requirements` (candidates, sensor
+equations, requirements), :mod:`~fdi.placement.sets` (minimal true sets, hitting sets,
+covers), :mod:`~fdi.placement.oracle` (deciding a requirement, families),
+:mod:`~fdi.placement.search` (the driver) and :mod:`~fdi.placement.report` (result objects).
 
 References
 ----------

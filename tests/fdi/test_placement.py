@@ -74,7 +74,7 @@ def test_electromagnet_var_s_is_derived(magnet) -> None:
 def test_electromagnet_detectability_structural_versus_realizable(magnet) -> None:
     """Hand derivation. Structure e1{P}, e2{P,I}, e3{I,F} is just-determined with the blocks
     e1/P -> e2/I -> e3/F. e3's fault needs a sensor downstream of its block: only F (Krysander
-    and Frisk, Theorem 3), and {F} makes the whole model one MSO, so {F} is the only minimal set
+    and Frisk 2008), and {F} makes the whole model one MSO, so {F} is the only minimal set
     in mixed and in integral causality. That MSO {e1, e2, e3, y_F} needs I solved from e2 or e3:
     no valid residual generator, nothing detected. A valid generator for e3 must get I from a
     current sensor and F from a load cell ({e3, y_I, y_F}); with both, {e1, e2, y_I} is valid
