@@ -182,11 +182,29 @@ class _Problem:
         self.scale: dict[str, float] = {}
         self.rescaled_factors: dict[str, float] = {}
 
-    def residuals(self, parameters: Mapping[str, float]) -> dict[str, list[np.ndarray]]:
-        """Residual -> its offset-free samples after ``skip`` on every segment."""
+    def residuals(
+        self,
+        parameters: Mapping[str, float],
+        biases: Mapping[tuple[int, str], float] | None = None,
+        *,
+        only: int | None = None,
+        base: dict[str, list[np.ndarray]] | None = None,
+    ) -> dict[str, list[np.ndarray]]:
+        """Residual -> its offset-free samples after ``skip`` on every segment, with the
+        segments' signals shifted by ``biases`` ((segment, signal) -> bias). With ``only``,
+        just that segment is evaluated and spliced into ``base``."""
         bank = self.bank.with_parameters(parameters)
+        biases = biases or {}
         out: dict[str, list[np.ndarray]] = {n: [] for n in bank.names}
-        for t, signals in self.segments:
+        for si, (t, signals) in enumerate(self.segments):
+            if only is not None and si != only:
+                assert base is not None
+                for n in bank.names:
+                    out[n].append(base[n][si])
+                continue
+            shifted = {k: v for (seg, k), v in biases.items() if seg == si and v != 0.0}
+            if shifted:
+                signals = {**signals, **{k: np.asarray(signals[k]) + v for k, v in shifted.items()}}
             res = bank.run(t, signals)
             keep = np.asarray(t) >= self.skip
             for n in bank.names:
@@ -254,6 +272,7 @@ def identify(
     informed: float = 0.5,
     max_shift: float = 3.0,
     residuals: Sequence[str] | None = None,
+    segment_biases: Mapping[str, float] | None = None,
     step: float = 1e-3,
     progress: Callable[[str], None] | None = None,
 ) -> Identification:
@@ -289,6 +308,10 @@ def identify(
     residuals
         The residuals to fit (default: all). Leave out residuals that drift without bound
         (open-loop integrators): their drift would drive the parameters.
+    segment_biases
+        Signal -> prior std of a constant bias that each segment has of its own (a sensor's
+        turn-on bias changes from flight to flight): estimated per segment as nuisance
+        parameters, so the model parameters do not absorb them.
     step
         Finite-difference step, in prior standard deviations.
 
@@ -315,8 +338,15 @@ def identify(
     prob.calibrate_weights(at_prior)
     if not prob.names:
         raise AnalysisError("no residual is finite and varies on the fit segments: nothing to identify")
-    sd = np.array([float(prior_std[p]) for p in names])
-    p0 = np.array([params0[p] for p in names])
+    nm = len(names)  # model parameters come first in z, then the segments' biases
+    nuisance = [
+        (si, sig, float(std))
+        for si in range(len(fit))
+        for sig, std in (segment_biases or {}).items()
+        if std > 0 and sig in fit[si][1]
+    ]
+    sd = np.array([float(prior_std[p]) for p in names] + [std for *_, std in nuisance])
+    p0 = np.array([params0[p] for p in names] + [0.0] * len(nuisance))
     notes: list[str] = []
 
     def params_at(z: np.ndarray, active: np.ndarray) -> dict[str, float]:
@@ -326,18 +356,30 @@ def identify(
                 vals[name] = float(p0[j] + sd[j] * z[j])
         return vals
 
+    def biases_at(z: np.ndarray) -> dict[tuple[int, str], float]:
+        return {(si, sig): float(sd[nm + k] * z[nm + k]) for k, (si, sig, _) in enumerate(nuisance)}
+
+    def evaluate(z: np.ndarray, active: np.ndarray) -> dict[str, list[np.ndarray]]:
+        return prob.residuals(params_at(z, active), biases_at(z))
+
     def objective(z: np.ndarray, active: np.ndarray) -> tuple[np.ndarray, float]:
-        e = prob.vector(prob.residuals(params_at(z, active)))
+        e = prob.vector(evaluate(z, active))
         zz = z[active]
         return e, float(e @ e + zz @ zz)
 
     def jacobian(z: np.ndarray, e: np.ndarray, active: np.ndarray) -> np.ndarray:
-        J = np.zeros((len(e), len(names)))
+        J = np.zeros((len(e), len(z)))
+        base = evaluate(z, active)
         for j in np.flatnonzero(active):
             zj = z.copy()
             zj[j] += step
-            ej = prob.vector(prob.residuals(params_at(zj, active)))
-            J[:, j] = (ej - e) / step
+            if j < nm:
+                res = evaluate(zj, active)
+            else:  # a segment's bias moves that segment only
+                res = prob.residuals(
+                    params_at(zj, active), biases_at(zj), only=nuisance[j - nm][0], base=base
+                )
+            J[:, j] = (prob.vector(res) - e) / step
         return J
 
     def solve(
@@ -381,17 +423,18 @@ def identify(
                 fresh = False
         return z, J, its
 
-    everything = np.ones(len(names), dtype=bool)
-    z0 = np.zeros(len(names))
+    everything = np.ones(len(sd), dtype=bool)
+    z0 = np.zeros(len(sd))
     e0, cost0 = objective(z0, everything)
     if progress:
         progress(
             f"identification: Jacobian over {len(names)} parameters ({prob.evaluations} evaluations so far)"
         )
     J = jacobian(z0, e0, everything)
-    post = np.linalg.inv(J.T @ J + np.eye(len(names)))
+    post = np.linalg.inv(J.T @ J + np.eye(len(sd)))
     ratio = np.sqrt(np.clip(np.diag(post), 0.0, None))
     active = ratio < informed
+    active[nm:] = True  # the segments' biases are nuisance: always estimated
     z, J, its1 = solve(z0, J, active, "informed parameters") if active.any() else (z0, J, 0)
     its2 = 0
     held: list[str] = []
@@ -399,6 +442,7 @@ def identify(
     def hold_implausible(z: np.ndarray, J: np.ndarray, active: np.ndarray, stage: str) -> tuple:
         for _ in range(len(names)):
             shifted = active & (np.abs(z) > max_shift)
+            shifted[nm:] = False
             if not shifted.any():
                 break
             held.extend(names[j] for j in np.flatnonzero(shifted))
@@ -440,7 +484,7 @@ def identify(
                 name, float(p0[j]), float(sd[j]), float(p0[j]), float(sd[j]), False
             )
     final = params_at(z, active)
-    if not active.any():
+    if not active[:nm].any():
         notes.append("no parameter is informed by the fit data: every parameter keeps its prior")
     spread_before: dict[str, float] = {}
     spread_after: dict[str, float] = {}

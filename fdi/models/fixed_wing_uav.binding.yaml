@@ -36,32 +36,34 @@ signals:
   delta_r_inp: {channel: delta_r_inp, unit: "rad"}
   delta_t_inp: {channel: delta_t_inp, unit: "-"}
 
-# Measured channel -> its sensor equation (s1-s22) and the reference fault size used to
-# emulate a bias of that sensor (about 5-10 times its noise, in the channel's unit). A fault
+# Measured channel -> its sensor equation (s1-s22), the reference fault size used to emulate
+# a bias of that sensor (about 5-10 times its noise, in the channel's unit), and the sensor's
+# turn-on bias from its datasheet (1-sigma, and the correlation time of a slowly wandering
+# one): the FDI unit estimates each flight's biases online (testbed.run.compensation). A fault
 # of the sensor is the hypothesis "sensor:<channel>".
 sensors:
-  a_m_x: {equation: s1, fault_size: 0.5}
-  a_m_y: {equation: s2, fault_size: 0.5}
-  a_m_z: {equation: s3, fault_size: 0.5}
-  p_m: {equation: s4, fault_size: 0.02}
-  q_m: {equation: s5, fault_size: 0.02}
-  r_m: {equation: s6, fault_size: 0.02}
-  phi_m: {equation: s7, fault_size: 0.05}
-  theta_m: {equation: s8, fault_size: 0.05}
-  psi_m: {equation: s9, fault_size: 0.05}
-  lat_gps: {equation: s10, fault_size: 7.849293563579278e-07}   # 5 m / 6.37e6 m
-  lon_gps: {equation: s11, fault_size: 1.0e-06}                 # 5 m / 5.0e6 m
-  z_gps: {equation: s12, fault_size: 5.0}
-  Vg_gps: {equation: s13, fault_size: 1.0}
-  chi_gps: {equation: s14, fault_size: 0.1}
-  P_bar: {equation: s15, fault_size: 100.0}
-  T_m: {equation: s16, fault_size: 2.0}
-  Pt_m: {equation: s17, fault_size: 20.0}
-  alpha_m: {equation: s18, fault_size: 0.05}
-  beta_m: {equation: s19, fault_size: 0.05}
-  V_mot_m: {equation: s20, fault_size: 0.5}
-  I_mot_m: {equation: s21, fault_size: 1.0}
-  n_m: {equation: s22, fault_size: 2.0}
+  a_m_x: {equation: s1, fault_size: 0.5, bias_std: 0.2}
+  a_m_y: {equation: s2, fault_size: 0.5, bias_std: 0.2}
+  a_m_z: {equation: s3, fault_size: 0.5, bias_std: 0.2}
+  p_m: {equation: s4, fault_size: 0.02, bias_std: 0.008726646259971648}
+  q_m: {equation: s5, fault_size: 0.02, bias_std: 0.008726646259971648}
+  r_m: {equation: s6, fault_size: 0.02, bias_std: 0.008726646259971648}
+  phi_m: {equation: s7, fault_size: 0.05, bias_std: 0.008726646259971648}
+  theta_m: {equation: s8, fault_size: 0.05, bias_std: 0.008726646259971648}
+  psi_m: {equation: s9, fault_size: 0.05, bias_std: 0.008726646259971648}
+  lat_gps: {equation: s10, fault_size: 7.849293563579278e-07, bias_std: 1.570e-07, bias_tau: 1100.0}   # 5 m / 6.37e6 m
+  lon_gps: {equation: s11, fault_size: 1.0e-06, bias_std: 2.000e-07, bias_tau: 1100.0}                 # 5 m / 5.0e6 m
+  z_gps: {equation: s12, fault_size: 5.0, bias_std: 2.0, bias_tau: 1100.0}
+  Vg_gps: {equation: s13, fault_size: 1.0, bias_std: 0.01}
+  chi_gps: {equation: s14, fault_size: 0.1, bias_std: 0.0006}
+  P_bar: {equation: s15, fault_size: 100.0, bias_std: 30.0, bias_tau: 600.0}
+  T_m: {equation: s16, fault_size: 2.0, bias_std: 0.5}
+  Pt_m: {equation: s17, fault_size: 20.0, bias_std: 2.0}
+  alpha_m: {equation: s18, fault_size: 0.05, bias_std: 0.008726646259971648}
+  beta_m: {equation: s19, fault_size: 0.05, bias_std: 0.008726646259971648}
+  V_mot_m: {equation: s20, fault_size: 0.5, bias_std: 0.126}
+  I_mot_m: {equation: s21, fault_size: 1.0, bias_std: 0.4}
+  n_m: {equation: s22, fault_size: 2.0, bias_std: 0.1}
 
 # Physical components: the model equations a fault of the component violates, the truth
 # faults (kind: targets) that act on it, and how the hypothesis is emulated on a fault-free

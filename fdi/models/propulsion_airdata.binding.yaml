@@ -14,13 +14,13 @@ signals:
 
 # Sensor channel -> its sensor equation here, and the bias emulated for isolation.
 sensors:
-  n_m: {equation: y_rpm, fault_size: 2.0}
-  V_mot_m: {equation: y_volt, fault_size: 0.5}
-  I_mot_m: {equation: y_amp, fault_size: 1.0}
-  P_bar: {equation: y_baro, fault_size: 100.0}
-  Pt_m: {equation: y_pitot, fault_size: 20.0}
-  T_m: {equation: y_oat, fault_size: 2.0}
-  z_gps: {equation: y_gps_alt, fault_size: 5.0}
+  n_m: {equation: y_rpm, fault_size: 2.0, bias_std: 0.1}
+  V_mot_m: {equation: y_volt, fault_size: 0.5, bias_std: 0.126}
+  I_mot_m: {equation: y_amp, fault_size: 1.0, bias_std: 0.4}
+  P_bar: {equation: y_baro, fault_size: 100.0, bias_std: 30.0, bias_tau: 600.0}
+  Pt_m: {equation: y_pitot, fault_size: 20.0, bias_std: 2.0}
+  T_m: {equation: y_oat, fault_size: 2.0, bias_std: 0.5}
+  z_gps: {equation: y_gps_alt, fault_size: 5.0, bias_std: 2.0, bias_tau: 1100.0}
 
 components:
   propeller:

@@ -46,11 +46,15 @@ class Signal:
 
 @dataclass(frozen=True)
 class SensorEntry:
-    """A measured channel's sensor equation and the reference size of an emulated bias."""
+    """A measured channel's sensor equation, the reference size of an emulated bias, and the
+    sensor's datasheet turn-on bias (its 1-sigma and, for a slowly wandering bias, its
+    correlation time): the prior of the FDI unit's online bias estimate."""
 
     __pydantic_config__ = CONFIG
     equation: str
     fault_size: Annotated[float, Spec(gt=0, unit="channel unit", doc="emulated sensor bias")]
+    bias_std: Annotated[float | None, Spec(gt=0, unit="channel unit", doc="datasheet turn-on bias, 1-sigma")] = None
+    bias_tau: Annotated[float | None, Spec(gt=0, unit="s", doc="bias correlation time (Gauss-Markov)")] = None
 
     def __post_init__(self) -> None:
         check_fields(self)

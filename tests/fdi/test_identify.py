@@ -125,3 +125,55 @@ def test_effective_sample_size_of_white_and_ar_noise() -> None:
     for k in range(1, len(e)):
         x[k] = 0.5 * x[k - 1] + e[k]
     assert autocorrelation_time(x) == pytest.approx(3.0, rel=0.1)  # (1 + 0.5) / (1 - 0.5)
+
+
+BILINEAR = """
+name: bilinear_lag
+variables:
+  unknown: [{name: x, range: [-10, 10]}]
+  measured: [y, w]
+  input: [u]
+  parameter: [K, T]
+parameters: {values: {K: 1.8, T: 0.55}}
+derivatives: {dx: x}
+equations:
+  - {id: plant, eq: "T*dx = -x + K*u*w", solvable: [dx], fault: true}
+  - {id: sensor, eq: "y = x", fault: true}
+"""
+
+
+def test_per_segment_sensor_biases_are_estimated_as_nuisance() -> None:
+    m = native_model_from_text(BILINEAR)
+    bank = ResidualBank(m, [residual_generator(m, ["plant", "sensor", "d_x"], "sensor")], names=["r"])
+    segs = []
+    for seed, bias in ((1, 0.3), (2, -0.25), (3, 0.1)):
+        t = np.arange(0.0, 40.0, 0.01)
+        u = np.sin(0.7 * t) + 0.5 * np.sin(2.3 * t + seed)
+        w = 1.0 + 0.5 * np.sin(0.31 * t + seed)
+        sol = solve_ivp(
+            lambda tt, x, s=seed: (
+                (
+                    -x
+                    + TRUE_K
+                    * (np.sin(0.7 * tt) + 0.5 * np.sin(2.3 * tt + s))
+                    * (1.0 + 0.5 * np.sin(0.31 * tt + s))
+                )
+                / TRUE_T
+            ),
+            (0.0, t[-1]),
+            [0.0],
+            t_eval=t,
+            rtol=1e-10,
+            atol=1e-12,
+            max_step=0.01,
+        )
+        noise = 0.01 * np.random.default_rng(seed).standard_normal(len(t))
+        segs.append((t, {"u": u, "w": w + bias, "y": sol.y[0] + noise}))  # the w sensor is biased
+    prior = {"K": 0.2, "T": 0.1}
+    plain = identify(bank, segs, prior_std=prior, skip=2.0, decimate=5)
+    with_b = identify(bank, segs, prior_std=prior, skip=2.0, decimate=5, segment_biases={"w": 0.5})
+    k = with_b.estimates["K"]
+    assert abs(k.estimate - TRUE_K) < 3 * k.std and abs(with_b.estimates["T"].estimate - TRUE_T) < 0.01
+    assert abs(plain.estimates["K"].estimate - TRUE_K) > 5 * abs(
+        k.estimate - TRUE_K
+    )  # biases absorbed otherwise
