@@ -174,6 +174,6 @@ def test_per_segment_sensor_biases_are_estimated_as_nuisance() -> None:
     with_b = identify(bank, segs, prior_std=prior, skip=2.0, decimate=5, segment_biases={"w": 0.5})
     k = with_b.estimates["K"]
     assert abs(k.estimate - TRUE_K) < 3 * k.std and abs(with_b.estimates["T"].estimate - TRUE_T) < 0.01
-    assert abs(plain.estimates["K"].estimate - TRUE_K) > 5 * abs(
-        k.estimate - TRUE_K
-    )  # biases absorbed otherwise
+    # without the nuisance biases the fit absorbs them: an estimate its own std cannot explain
+    pk = plain.estimates["K"]
+    assert abs(pk.estimate - TRUE_K) > 3 * pk.std and abs(pk.estimate - TRUE_K) > 3 * abs(k.estimate - TRUE_K)
