@@ -53,7 +53,9 @@ class SensorEntry:
     __pydantic_config__ = CONFIG
     equation: str
     fault_size: Annotated[float, Spec(gt=0, unit="channel unit", doc="emulated sensor bias")]
-    bias_std: Annotated[float | None, Spec(gt=0, unit="channel unit", doc="datasheet turn-on bias, 1-sigma")] = None
+    bias_std: Annotated[
+        float | None, Spec(gt=0, unit="channel unit", doc="datasheet turn-on bias, 1-sigma")
+    ] = None
     bias_tau: Annotated[float | None, Spec(gt=0, unit="s", doc="bias correlation time (Gauss-Markov)")] = None
 
     def __post_init__(self) -> None:

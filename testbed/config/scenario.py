@@ -128,6 +128,57 @@ FilterField = _filter_field()
 
 
 @dataclass(frozen=True)
+class Sequential:
+    """Sequential detection on bias-compensated residuals (:mod:`testbed.run.compensation`).
+
+    A Kalman filter estimates the flight's sensor turn-on biases (the binding's datasheet
+    priors) and each residual's offset; a two-sided CUSUM with drift ``drift`` runs on its
+    normalised innovations, averaged over frames of ``1 / rate`` seconds; thresholds are set for
+    ``false_alarms_per_hour`` of the whole bank from the calibration flights' block maxima over
+    ``block`` seconds (:mod:`testbed.run.extremes`). Innovations beyond ``gate`` do not update
+    the filter; with ``adapt_noise`` each residual's noise follows its high-frequency level over
+    ``noise_window`` seconds (turbulence).
+    """
+
+    __pydantic_config__ = CONFIG
+    false_alarms_per_hour: Annotated[
+        float, Spec(gt=0, le=3600, doc="false alarms of the bank per flight hour")
+    ] = 0.1
+    rate: Annotated[float, Spec(gt=0, le=50, unit="Hz", doc="frame rate of the filter and the tests")] = 5.0
+    drift: Annotated[float, Spec(gt=0, le=20, doc="CUSUM drift, in innovation standard deviations")] = 2.0
+    gate: Annotated[
+        float, Spec(gt=0, doc="innovations beyond this many standard deviations do not update")
+    ] = 3.0
+    block: Annotated[float, Spec(gt=0, le=3600, unit="s", doc="block of the extreme-value fit")] = 30.0
+    noise_window: Annotated[float, Spec(gt=0, le=600, unit="s")] = 10.0
+    adapt_noise: bool = True
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+@dataclass(frozen=True)
+class Identify:
+    """Identify the FDI unit's parameters on its first ``fit_flights`` calibration flights
+    (:func:`fdi.identify.identify`: prior = the nominal values with the parameter error as
+    uncertainty, each flight's sensor biases as nuisance); the other flights set the thresholds."""
+
+    __pydantic_config__ = CONFIG
+    fit_flights: Annotated[
+        int, Spec(ge=1, le=100, doc="calibration flights the parameters are fitted on")
+    ] = 4
+    decimate: Annotated[int, Spec(ge=1, le=1000)] = 10
+    iterations: Annotated[int, Spec(ge=1, le=100)] = 6
+    informed: Annotated[
+        float, Spec(gt=0, le=1, doc="posterior/prior std below which a parameter is informed")
+    ] = 0.5
+    max_shift: Annotated[float, Spec(gt=0, doc="prior std an estimate may move before it is held")] = 3.0
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+@dataclass(frozen=True)
 class ThresholdPolicy:
     """How thresholds are calibrated and alarms filtered.
 
@@ -167,6 +218,7 @@ class ThresholdPolicy:
     lowpass: Annotated[
         float, Spec(ge=0, le=60, unit="s", doc="first-order low-pass time constant; 0: off")
     ] = 0.0
+    sequential: Sequential | None = None
 
     @property
     def live_from(self) -> float:
@@ -175,6 +227,8 @@ class ThresholdPolicy:
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if self.sequential is not None and self.lowpass > 0:
+            raise fail(self, "lowpass", "the sequential test filters its own residuals: leave lowpass at 0")
 
 
 # --------------------------------------------------------------------------- bank
@@ -266,6 +320,9 @@ class FdiConfig:
         Calibration and temporal filter.
     integrator
         Integrator of the dynamic residual generators.
+    identify
+        Identify the unit's parameters on part of its calibration flights (None: the
+        paper's setting, the perturbed nominal parameters as they are).
     binding
         Overrides of the model's binding file: known variable -> log channel (a mapping
         in the file).
@@ -282,9 +339,18 @@ class FdiConfig:
     thresholds: ThresholdPolicy = field(default_factory=ThresholdPolicy)
     integrator: Integrator = "rk4"
     binding: Annotated[tuple[tuple[str, str], ...], shorthand(_binding_pairs, dict[str, str])] = ()
+    identify: Identify | None = None
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if self.identify is not None and self.identify.fit_flights >= self.thresholds.calibration_flights:
+            raise fail(
+                self,
+                ("identify", "fit_flights"),
+                f"identification fits {self.identify.fit_flights} of the {self.thresholds.calibration_flights} "
+                "calibration flights and leaves none to set the thresholds on: raise "
+                "thresholds.calibration_flights or lower identify.fit_flights",
+            )
         for var, channel in self.binding:
             if channel not in LOG_CHANNELS:
                 raise fail(

@@ -79,6 +79,9 @@ class Calibration:
     in_sample_alarms: dict[str, int]  #: filtered alarms on the calibration flights themselves
     seconds: float
     sensitivity: dict[str, dict[str, float]] = field(default_factory=dict)
+    parameters: dict[str, float] = field(default_factory=dict)  #: identified values (empty: none)
+    identification: dict[str, Any] = field(default_factory=dict)  #: the identification's report
+    sequential: dict[str, Any] = field(default_factory=dict)  #: the sequential detector, when used
     cached: bool = False
 
     def table(self) -> dict[str, tuple[float, float, float]]:
@@ -110,6 +113,9 @@ class Calibration:
             in_sample_alarms=dict(d["in_sample_alarms"]),
             seconds=d["seconds"],
             sensitivity={k: dict(v) for k, v in d.get("sensitivity", {}).items()},
+            parameters=dict(d.get("parameters", {})),
+            identification=dict(d.get("identification", {})),
+            sequential=dict(d.get("sequential", {})),
             cached=True,
         )
 
@@ -123,7 +129,9 @@ class CalibrationFlight:
     """A fault-free calibration flight's conditioned residuals (or why it failed).
 
     ``unit`` and ``index`` say which FDI unit it calibrates and where it stands in that
-    unit's flight order (a campaign has several units; a single run has unit 0).
+    unit's flight order (a campaign has several units; a single run has unit 0). Under the
+    sequential policy it carries the flight's frames instead
+    (:func:`testbed.run.compensation.frames`).
     """
 
     index: int
@@ -132,6 +140,7 @@ class CalibrationFlight:
     residuals: dict[str, np.ndarray] | None
     failure: str | None = None
     unit: int = 0
+    frames: Any = None
 
 
 def fly(scenario: Scenario, seed: int) -> FlightLog:
@@ -151,7 +160,13 @@ def calibration_flight(
     log = fly(scenario.fault_free(), seed)
     if log.diverged:
         return CalibrationFlight(index, int(seed), None, None, f"flight {log.divergence}", unit), log
-    residuals = fdi.conditioned(fdi.evaluate(log), log.time, scenario.fdi.thresholds)
+    policy = scenario.fdi.thresholds
+    if policy.sequential is not None:
+        from .sequential import flight_frames
+
+        fr = flight_frames(fdi, log, policy.sequential)
+        return CalibrationFlight(index, int(seed), np.asarray(log.time), None, None, unit, fr), log
+    residuals = fdi.conditioned(fdi.evaluate(log), log.time, policy)
     return CalibrationFlight(index, int(seed), np.asarray(log.time), residuals, None, unit), log
 
 
@@ -217,7 +232,11 @@ def thresholds(
 
 
 def calibrate_from(
-    flights: Sequence[CalibrationFlight], policy: ThresholdPolicy, *, key: str = ""
+    flights: Sequence[CalibrationFlight],
+    policy: ThresholdPolicy,
+    *,
+    key: str = "",
+    fdi: FdiSetup | None = None,
 ) -> Calibration:
     """Thresholds of one FDI unit from its calibration flights: the one calibration rule,
     used by single runs and campaigns alike (a campaign only decides where flights fly).
@@ -238,6 +257,10 @@ def calibrate_from(
             f"only {len(done)} of {len(flights)} calibration flights completed ({reasons}): the fault-free "
             "scenario is not flyable as configured"
         )
+    if policy.sequential is not None:
+        if fdi is None:
+            raise SimulationError("the sequential calibration needs the FDI unit (fdi=)")
+        return _sequential_calibration(done, fdi, policy, key, t0)
     assert done[0].residuals is not None
     names = list(done[0].residuals)
     pooled: dict[str, list[np.ndarray]] = {n: [] for n in names}
@@ -269,6 +292,37 @@ def calibrate_from(
         residuals=table,
         in_sample_alarms=in_sample,
         seconds=round(time.perf_counter() - t0, 3),
+    )
+
+
+def _sequential_calibration(
+    done: Sequence[CalibrationFlight], fdi: FdiSetup, policy: ThresholdPolicy, key: str, t0: float
+) -> Calibration:
+    from .sequential import calibrate_sequential
+
+    sc = calibrate_sequential([f.frames for f in done], fdi, policy)
+    table = {}
+    for n in fdi.names:
+        r = sc.tracker.noise_var.get(n)
+        h = sc.thresholds.get(n, math.inf)
+        table[n] = ResidualCalibration(
+            name=n,
+            mean=0.0,
+            std=math.sqrt(r) if r else 1.0,
+            quantile=h,
+            threshold=h,
+            peak=sc.peak.get(n, 0.0),
+            samples=sum(len(f.frames.time) for f in done),
+            excluded=sc.excluded.get(n, ""),
+        )
+    return Calibration(
+        key=key,
+        level=1.0 - sc.rate_per_hour / 3600.0,
+        seeds=tuple(f.flight_seed for f in done),
+        residuals=table,
+        in_sample_alarms=dict.fromkeys(fdi.names, 0),
+        seconds=round(time.perf_counter() - t0, 3),
+        sequential=sc.to_json(),
     )
 
 
@@ -304,6 +358,6 @@ def calibrate(
             progress(
                 f"calibration flight {i + 1}/{len(seeds)} (seed {seed}): {what} in {time.perf_counter() - t1:.2f} s"
             )
-    cal = calibrate_from(flights, scenario.fdi.thresholds, key=key)
+    cal = calibrate_from(flights, scenario.fdi.thresholds, key=key, fdi=fdi)
     assert first is not None
     return replace(cal, seconds=round(time.perf_counter() - t0, 3)), first

@@ -18,7 +18,9 @@ what a fault shows in, and a two-sided CUSUM on ``z_i`` (drift ``nu``) detects a
 
     g+ = max(0, g+ + z - nu),   g- = max(0, g- - z - nu),   alarm while max(g+, g-) > h_i.
 
-At the first alarm the filter freezes, so the fault is not absorbed into the biases.
+A residual whose normalised innovation exceeds ``gate`` does not update the filter (a fault
+must not be explained away as a bias while it builds up), and at the first alarm the filter
+freezes.
 
 Conditions. Turbulence raises every residual's noise. The measurement noise of residual ``i``
 is its calibrated variance ``R_i`` scaled by the square of its current high-frequency level
@@ -100,9 +102,7 @@ def _frame(x: np.ndarray, k: int, angle: bool) -> tuple[np.ndarray, np.ndarray]:
     return mean, spread
 
 
-def frames(
-    fdi: FdiSetup, time: np.ndarray, signals: Mapping[str, np.ndarray], rate: float
-) -> Frames:
+def frames(fdi: FdiSetup, time: np.ndarray, signals: Mapping[str, np.ndarray], rate: float) -> Frames:
     """The frames of one flight: the bank's raw residuals and their bias sensitivities.
 
     One bank run for the residuals and one per bias (its signal shifted by the bias's 1-sigma).
@@ -170,6 +170,7 @@ def track(
     thresholds: Mapping[str, float] | None = None,
     noise_window: float = 10.0,
     adapt: bool = True,
+    gate: float = 3.0,
 ) -> TrackerRun:
     """Run the bias filter and the CUSUM tests over one flight's frames.
 
@@ -223,7 +224,11 @@ def track(
             history.pop(0)
         if adapt:
             level = np.nanmedian(np.array(history), axis=0)
-            scale = np.where(np.isfinite(level) & (hf0 > 0), np.maximum(1.0, (level / np.where(hf0 > 0, hf0, 1.0)) ** 2), 1.0)
+            scale = np.where(
+                np.isfinite(level) & (hf0 > 0),
+                np.maximum(1.0, (level / np.where(hf0 > 0, hf0, 1.0)) ** 2),
+                1.0,
+            )
         else:
             scale = np.ones(nr)
         Rk = R0 * scale
@@ -248,12 +253,15 @@ def track(
                 alarm_out[:, k] = g_out[:, k] > h
                 if not frozen and alarm_out[:, k].any():
                     frozen, frozen_at = True, t
-        if not frozen:
-            # Kalman update (Joseph form keeps P symmetric and positive)
-            K = np.linalg.solve(S, Ho @ P).T
-            x = x + K @ e
-            A = np.eye(ns) - K @ Ho
-            P = A @ P @ A.T + K @ np.diag(Rk[ok]) @ K.T
+        use = np.abs(z) <= gate  # a residual far outside its prediction may be a fault: it does not update
+        if not frozen and use.any():
+            # Kalman update with the gated rows (Joseph form keeps P symmetric and positive)
+            Hu, eu, Ru = Ho[use], e[use], np.diag(Rk[ok][use])
+            Su = Hu @ P @ Hu.T + Ru
+            K = np.linalg.solve(Su, Hu @ P).T
+            x = x + K @ eu
+            A = np.eye(ns) - K @ Hu
+            P = A @ P @ A.T + K @ Ru @ K.T
         b_out[:, k] = x[nr:]
     return TrackerRun(
         time=fr.time,

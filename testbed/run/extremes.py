@@ -1,17 +1,17 @@
 """Thresholds for a false-alarm rate per flight hour, from fault-free flights.
 
 A residual bank alarms when any residual's test statistic exceeds its threshold. For a rate
-``lambda`` per hour, the thresholds are ``h_i = kappa * m_i``: ``m_i`` puts the residuals on a
-common scale (the median of residual ``i``'s block maxima) and ``kappa`` is the level the
-bank-wide statistic ``U = max_i g_i / m_i`` exceeds in a block of ``B`` seconds with
-probability ``p = lambda B / 3600`` (at most one alarm event per block when alarms are rare).
-Taking the maximum over the bank, not splitting the rate over the residuals, keeps the rate
-right when residuals alarm together.
+``lambda`` per hour over ``m`` residuals, residual ``i`` gets the threshold its statistic
+exceeds ``lambda / m`` times per hour (the rates of rare, separate alarm events add up, so the
+bank's rate is at most ``lambda`` whatever the residuals' dependence): with block maxima over
+blocks of ``B`` seconds, the level exceeded in a block with probability
+``p = lambda B / (3600 m)`` (at most one alarm event per block when alarms are rare).
 
-``kappa`` is the empirical quantile of the block maxima when the calibration holds enough
+That level is the empirical quantile of the block maxima when the calibration holds enough
 blocks for it (at least 10 blocks at or above it); otherwise the tail is extrapolated by a
-generalised extreme value fit to the block maxima (Coles 2001, ch. 3) and the result says
-so, with the exposure that would be needed to verify the rate directly.
+generalised extreme value fit to the residual's block maxima (Coles 2001, ch. 3), never
+below the largest maximum seen, and the result says so, with the exposure that would be
+needed to verify the rate directly.
 
 References
 ----------
@@ -30,22 +30,20 @@ import numpy as np
 
 @dataclass(frozen=True)
 class RateThresholds:
-    """Thresholds of a bank for a false-alarm rate, and how they were found."""
+    """Thresholds of a bank for a false-alarm rate, and how each was found."""
 
     thresholds: dict[str, float]  #: residual -> h_i
-    kappa: float  #: the common level on the normalised scale
-    scale: dict[str, float]  #: residual -> m_i
-    rate_per_hour: float  #: what was asked
+    rate_per_hour: float  #: what was asked, for the whole bank
     block_s: float
-    blocks: int  #: block maxima in the calibration
+    blocks: int  #: block maxima per residual in the calibration
     exposure_h: float  #: monitored calibration hours
-    method: str  #: "empirical" or "gev"
-    gev: tuple[float, float, float] | None  #: (shape c as scipy.stats.genextreme, loc, scale)
+    methods: dict[str, str]  #: residual -> "empirical" or "gev"
+    gev: dict[str, tuple[float, float, float]]  #: residual -> (shape c as scipy.stats.genextreme, loc, scale)
     warnings: tuple[str, ...] = ()
 
     @property
     def extrapolated(self) -> bool:
-        return self.method == "gev"
+        return any(m == "gev" for m in self.methods.values())
 
 
 def block_maxima(g: np.ndarray, time: np.ndarray, live_from: float, block_s: float) -> np.ndarray:
@@ -73,15 +71,27 @@ def block_maxima(g: np.ndarray, time: np.ndarray, live_from: float, block_s: flo
 
 
 def _gev_level(maxima: np.ndarray, p: float) -> tuple[float, tuple[float, float, float]]:
-    """The level a block maximum exceeds with probability ``p``, from a GEV fit (the shape
-    bounded to |xi| <= 0.5, where the maximum-likelihood fit is regular)."""
+    """The level a block maximum exceeds with probability ``p``, from a GEV fit.
+
+    The Gumbel model (shape 0: an exponential tail, the tail of a CUSUM statistic on light-tailed
+    innovations, Siegmund 1985) is kept unless the likelihood-ratio test rejects it at 5 %
+    (deviance above 3.84, Coles 2001, sec. 3.3.3) in favour of a heavier tail, whose fitted shape
+    (bounded to |xi| <= 0.5, where the maximum-likelihood fit is regular) is then used.
+    """
     from scipy.stats import genextreme
 
+    _c0, loc0, sc0 = genextreme.fit(maxima, f0=0.0)
+    fit = (0.0, float(loc0), float(sc0))
     c, loc, scale = genextreme.fit(maxima)
-    if not (math.isfinite(c) and abs(c) <= 0.5 and scale > 0):
-        c = max(-0.5, min(0.5, c)) if math.isfinite(c) else 0.0
-        c, loc, scale = genextreme.fit(maxima, f0=c)
-    return float(genextreme.isf(p, c, loc=loc, scale=scale)), (float(c), float(loc), float(scale))
+    if math.isfinite(c) and scale > 0:
+        c = max(-0.5, min(0.5, c))
+        if c != genextreme.fit(maxima)[0]:
+            c, loc, scale = genextreme.fit(maxima, f0=c)
+        ll = float(np.sum(genextreme.logpdf(maxima, c, loc=loc, scale=scale)))
+        ll0 = float(np.sum(genextreme.logpdf(maxima, 0.0, loc=loc0, scale=sc0)))
+        if c < 0 and 2.0 * (ll - ll0) > 3.84:  # scipy's c = -xi: a heavier tail than Gumbel
+            fit = (float(c), float(loc), float(scale))
+    return float(genextreme.isf(p, fit[0], loc=fit[1], scale=fit[2])), fit
 
 
 def rate_thresholds(
@@ -99,58 +109,57 @@ def rate_thresholds(
     ValueError
         A rate that is not a positive finite number, or no statistic at all.
     """
-    if not (isinstance(rate_per_hour, (int, float)) and math.isfinite(rate_per_hour) and rate_per_hour > 0):
+    if isinstance(rate_per_hour, bool) or not (
+        isinstance(rate_per_hour, (int, float)) and math.isfinite(rate_per_hour) and rate_per_hour > 0
+    ):
         raise ValueError(f"the false-alarm rate must be a positive number per hour, got {rate_per_hour!r}")
     if not statistics:
         raise ValueError("no calibration flight to set thresholds on")
     names = list(statistics[0][1])
-    per: dict[str, list[np.ndarray]] = {n: [] for n in names}
     exposure = 0.0
-    for t, g in statistics:
-        live = np.asarray(t) >= live_from
+    for t, _ in statistics:
+        tt = np.asarray(t)
+        live = tt >= live_from
         if live.any():
-            exposure += float(np.asarray(t)[live][-1] - np.asarray(t)[live][0])
-        for n in names:
-            per[n].append(block_maxima(g[n], t, live_from, block_s))
-    scale = {}
-    for n in names:
-        m = np.concatenate(per[n]) if per[n] else np.zeros(0)
-        med = float(np.median(m)) if len(m) else 0.0
-        scale[n] = med if med > 1e-9 else max(float(m.max()) if len(m) else 0.0, 1e-9)
-    bank = np.concatenate(
-        [np.max(np.array([per[n][k] / scale[n] for n in names]), axis=0) for k in range(len(statistics))]
-    )
-    p = rate_per_hour * block_s / 3600.0
-    warnings = []
-    n_blocks = len(bank)
+            exposure += float(tt[live][-1] - tt[live][0])
     exposure_h = exposure / 3600.0
-    gev = None
-    if n_blocks and n_blocks * p >= 10:
-        kappa = float(np.quantile(bank, 1.0 - p, method="higher"))
-        method = "empirical"
-    else:
-        if n_blocks < 20:
-            warnings.append(
-                f"only {n_blocks} blocks of {block_s:g} s ({exposure_h:.2f} h) of fault-free calibration: "
-                f"the extreme-value fit for {rate_per_hour:g} false alarms per hour is unreliable"
-            )
-        kappa, gev = _gev_level(bank, p) if n_blocks >= 3 else (float(bank.max(initial=1.0)) * 2.0, None)
-        kappa = max(kappa, float(bank.max(initial=0.0)))  # never below what was seen fault-free
-        method = "gev"
-        needed = 3.0 / rate_per_hour
+    p = rate_per_hour * block_s / 3600.0 / max(1, len(names))
+    thresholds: dict[str, float] = {}
+    methods: dict[str, str] = {}
+    gevs: dict[str, tuple[float, float, float]] = {}
+    n_blocks = 0
+    for n in names:
+        m = np.concatenate([block_maxima(g[n], t, live_from, block_s) for t, g in statistics])
+        n_blocks = len(m)
+        if n_blocks and n_blocks * p >= 10:
+            thresholds[n] = float(np.quantile(m, 1.0 - p, method="higher"))
+            methods[n] = "empirical"
+        elif n_blocks >= 3 and float(m.max()) > float(m.min()):
+            level, fit = _gev_level(m, p)
+            thresholds[n] = max(level, float(m.max()))
+            methods[n], gevs[n] = "gev", fit
+        else:
+            thresholds[n] = 2.0 * float(m.max(initial=1.0))
+            methods[n] = "gev"
+    warnings = []
+    if n_blocks < 20:
         warnings.append(
-            f"a rate of {rate_per_hour:g} per hour is extrapolated from {exposure_h:.2f} monitored hours "
-            f"(GEV on {n_blocks} block maxima); about {needed:.0f} fault-free hours would show it directly"
+            f"only {n_blocks} blocks of {block_s:g} s ({exposure_h:.2f} h) of fault-free calibration: the "
+            f"extreme-value fit for {rate_per_hour:g} false alarms per hour is unreliable"
+        )
+    if any(v == "gev" for v in methods.values()):
+        warnings.append(
+            f"a rate of {rate_per_hour:g} per hour is extrapolated from {exposure_h:.2f} monitored hours (GEV on "
+            f"{n_blocks} block maxima per residual); about {3.0 / rate_per_hour:.0f} fault-free hours would "
+            "show it directly"
         )
     return RateThresholds(
-        thresholds={n: kappa * scale[n] for n in names},
-        kappa=kappa,
-        scale=scale,
+        thresholds=thresholds,
         rate_per_hour=float(rate_per_hour),
         block_s=block_s,
         blocks=n_blocks,
         exposure_h=exposure_h,
-        method=method,
-        gev=gev,
+        methods=methods,
+        gev=gevs,
         warnings=tuple(warnings),
     )

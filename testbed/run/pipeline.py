@@ -21,6 +21,7 @@ import numpy as np
 
 from testbed.config import Scenario
 from testbed.config.binding import binding_digest
+from testbed.errors import SimulationError
 from testbed.truth import FlightLog
 
 from .bank import FdiSetup, build_fdi, seed_streams
@@ -29,6 +30,7 @@ from .calibration import Calibration, calibrate, fly
 from .detection import RunDetection, detect
 from .isolation import Hypothesis, Isolation, hypotheses, isolate, isolation_verdict
 from .sensitivity import direction_consistent, emulate, first_responders, one_way, prebuild
+from .sequential import identify_unit
 
 Progress = Callable[[str], None]
 
@@ -148,12 +150,44 @@ def calibration_for(
         return cal
     if progress:
         progress(f"calibration: {len(seeds)} fault-free flights (key {key})")
+    ident = scenario.fdi.identify
+    report: dict[str, Any] = {}
+    if ident is not None:
+        fit_seeds, seeds = seeds[: ident.fit_flights], seeds[ident.fit_flights :]
+        fit_logs = [fly(scenario.fault_free(), s) for s in fit_seeds]
+        bad = [log.divergence for log in fit_logs if log.diverged]
+        if bad:
+            raise SimulationError(f"an identification flight diverged: {bad[0]}")
+        if progress:
+            progress(f"identification: {len(fit_logs)} fault-free flights")
+        fdi, out = identify_unit(fdi, fit_logs, scenario, ident, progress=progress)
+        report = out.to_dict()
+        if progress:
+            progress(
+                f"identification: {len(out.informed)} of {len(out.estimates)} parameters informed, "
+                f"{out.evaluations} bank evaluations"
+            )
     banks = prebuild(fdi)
     cal, first = calibrate(scenario, fdi, seeds, key=key, progress=progress)
+    if progress:
+        for w in cal.sequential.get("warnings", ()):
+            progress(f"calibration: warning: {w}")
     sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
-    cal = replace(cal, sensitivity=sens)
+    params = dict(fdi.parameters) if ident is not None else {}
+    cal = replace(cal, sensitivity=sens, parameters=params, identification=report)
     write_json_atomic(path, cal.to_json())
     return cal
+
+
+def unit_of(fdi: FdiSetup, cal: Calibration) -> FdiSetup:
+    """The FDI unit a calibration belongs to: with its identified parameters, when it has any."""
+    if not cal.parameters:
+        return fdi
+    values = dict(fdi.parameters)
+    values.update(cal.parameters)
+    nominal = fdi.model.symbolic.parameters if fdi.model.symbolic is not None else {}
+    factors = {k: (v / nominal[k] if nominal.get(k) else 1.0) for k, v in values.items()}
+    return replace(fdi, bank=fdi.bank.with_parameters(values), parameters=values, factors=factors)
 
 
 def evaluate_and_detect(result: RunResult, fdi: Any, cal: Calibration, scenario: Scenario, log: Any) -> None:
@@ -182,7 +216,22 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
     """
     fdi, scenario, log = result.fdi, result.scenario, result.log
     assert log is not None
-    evaluate_and_detect(result, fdi, cal, scenario, log)
+    policy = scenario.fdi.thresholds
+    if policy.sequential is not None:
+        from .sequential import SequentialCalibration, detect_sequential, flight_frames
+
+        sc = SequentialCalibration.from_json(cal.sequential)
+        fr = flight_frames(fdi, log, policy.sequential)
+        run = detect_sequential(fr, log.time, sc, fdi, policy, onset=scenario.onset)
+        result.detection, result.residuals, result.ratios, result.alarms = (
+            run.detection,
+            run.residuals,
+            run.ratios,
+            run.alarms,
+        )
+        result.flags = {}
+    else:
+        evaluate_and_detect(result, fdi, cal, scenario, log)
     det = result.detection
     assert det is not None
     first = first_responders(cal.sensitivity)
@@ -221,6 +270,7 @@ def run_scenario(
             f"FDI: {len(fdi.names)} residual generators ({fdi.source}), {fdi.bank.backend} backend, {t1 - t0:.1f} s"
         )
     cal = calibration_for(scenario, fdi, streams["calibration"], results, progress)
+    fdi = unit_of(fdi, cal)
     t2 = time.perf_counter()
     hyps = hypotheses(fdi.model, fdi.declared)
     result = RunResult(scenario=scenario, seeds=streams, fdi=fdi, calibration=cal, log=None, hypotheses=hyps)

@@ -77,6 +77,7 @@ def _response(
     live: np.ndarray,
     cal: Calibration,
     angles: frozenset[str] = frozenset(),
+    unit: float | None = None,
 ) -> dict[str, float]:
     out = {}
     for n, c in cal.residuals.items():
@@ -86,7 +87,9 @@ def _response(
         diff = np.asarray(faulty[n])[live] - np.asarray(healthy[n])[live]
         if n in angles:
             diff = np.angle(np.exp(1j * diff))
-        d = np.abs(diff) / (c.threshold * c.std)
+        # threshold units: the band's half-width, or for the sequential test a shift of twice
+        # the CUSUM drift in innovation standard deviations (one that alarms within frames)
+        d = np.abs(diff) / (c.threshold * c.std if unit is None else unit * c.std)
         ok = np.isfinite(d)
         d = d[ok]
         sign = 1.0 if float(np.median(diff[ok])) >= 0 else -1.0 if len(d) else 1.0
@@ -111,6 +114,7 @@ def emulate(
     (:func:`prebuild`).
     """
     live = log.time >= policy.live_from
+    unit = 2.0 * policy.sequential.drift if policy.sequential is not None else None
     base = fdi.evaluate(log)
     healthy = base.residuals
     inputs = set(fdi.bank.inputs)
@@ -124,7 +128,7 @@ def emulate(
             continue
         biased = {v: np.where(live, sig[v] + entry.fault_size, sig[v]) for v in fed}
         res = fdi.bank.run(log.time, {**sig, **biased})
-        out[f"sensor:{channel}"] = _response(healthy, res.residuals, live, cal, angles)
+        out[f"sensor:{channel}"] = _response(healthy, res.residuals, live, cal, angles, unit)
     k0 = int(np.argmax(live)) if live.any() else 0
     for name, comp in fdi.declared.components.items():
         var = comp.emulate.jam if comp.emulate is not None else None
@@ -132,11 +136,11 @@ def emulate(
             u = sig[var]
             jam = np.where(live, 2.0 * u - u[k0], u)
             res = fdi.bank.run(log.time, {**sig, var: jam})
-            out[name] = _response(healthy, res.residuals, live, cal, angles)
+            out[name] = _response(healthy, res.residuals, live, cal, angles, unit)
     banks = dict(banks or {})
     for h, changes in parameter_faults(fdi).items():
         bank = banks[h].result() if h in banks else fdi.with_parameters(changes)
-        out[h] = _response(healthy, bank.run(log.time, sig).residuals, live, cal, angles)
+        out[h] = _response(healthy, bank.run(log.time, sig).residuals, live, cal, angles, unit)
     if progress:
         progress(f"fault sensitivity: {len(out)} hypotheses emulated on a calibration flight")
     return out
