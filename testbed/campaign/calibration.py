@@ -12,6 +12,10 @@ thresholds a single run would compute from the same flights. The numerical fault
 sensitivity used by isolation comes from the pipeline's one entry point,
 :func:`testbed.run.sensitivity.emulate`, on the unit's first flight that completed
 (:func:`sensitivity_task`).
+
+With ``fdi.identify`` a unit's first ``fit_flights`` calibration flights identify its
+parameters (:func:`identify_task`, the pipeline's :func:`testbed.run.sequential.identify_unit`)
+and the rest, evaluated with the identified parameters, set its thresholds, as in a single run.
 """
 
 from __future__ import annotations
@@ -21,25 +25,81 @@ from dataclasses import replace
 from typing import Any
 
 from testbed.config.campaign import Campaign, FdiUnit
+from testbed.errors import SimulationError
 from testbed.run import calibration as pipeline
+from testbed.run.bank import FdiSetup
 from testbed.run.calibration import Calibration, CalibrationFlight, calibrate_from, fly
+from testbed.run.pipeline import with_parameters
 from testbed.run.sensitivity import emulate
+from testbed.run.sequential import identify_unit
 
 from .setup import worker_setup
 
 
-def calibration_flight(campaign: Campaign, unit: int, index: int) -> CalibrationFlight:
+def unit_setup(campaign: Campaign, unit: int, parameters: dict[str, float] | None = None) -> FdiSetup:
+    """FDI unit ``unit`` in this worker, with its identified ``parameters`` when given."""
+    draw = campaign.calibration_draw(unit, 0)
+    fdi = worker_setup(campaign).fdi_for(campaign.scenario(draw), draw.parameter_seed)
+    if not parameters:
+        return fdi
+    return with_parameters(fdi, parameters)
+
+
+def identify_task(campaign: Campaign, unit: int) -> dict[str, Any]:
+    """Identify FDI unit ``unit`` on its first ``fit_flights`` calibration flights (a worker
+    task): ``{"parameters": {...}, "report": {...}}``, or ``{"failure": reason}``."""
+    ident = campaign.base.fdi.identify
+    assert ident is not None
+    logs = []
+    for j in range(ident.fit_flights):
+        draw = campaign.calibration_draw(unit, j)
+        log = fly(campaign.scenario(draw).fault_free(), draw.flight_seed)
+        if log.diverged:
+            return {"failure": f"identification flight {j} (seed {draw.flight_seed}): {log.divergence}"}
+        logs.append(log)
+    draw = campaign.calibration_draw(unit, 0)
+    scenario = campaign.scenario(draw)
+    fdi = worker_setup(campaign).fdi_for(scenario, draw.parameter_seed)
+    identified, out = identify_unit(fdi, logs, scenario, ident)
+    return {"parameters": dict(identified.parameters), "report": out.to_dict()}
+
+
+def threshold_flights(campaign: Campaign) -> range:
+    """Indices of the calibration flights that set the thresholds (after the fit flights)."""
+    ident = campaign.base.fdi.identify
+    return range(ident.fit_flights if ident is not None else 0, campaign.calibration_flights)
+
+
+def calibration_flight(
+    campaign: Campaign, unit: int, index: int, parameters: dict[str, float] | None = None
+) -> CalibrationFlight:
     """Fly calibration flight ``index`` of FDI unit ``unit`` and evaluate its bank (a worker task)."""
     draw = campaign.calibration_draw(unit, index)
     scenario = campaign.scenario(draw)
-    fdi = worker_setup(campaign).fdi_for(scenario, draw.parameter_seed)
+    fdi = unit_setup(campaign, unit, parameters)
     flight, _ = pipeline.calibration_flight(scenario, fdi, draw.flight_seed, index=index, unit=unit)
     return flight
 
 
-def pooled_calibration(campaign: Campaign, flights: Sequence[CalibrationFlight], *, key: str) -> Calibration:
+def pooled_calibration(
+    campaign: Campaign,
+    flights: Sequence[CalibrationFlight],
+    *,
+    key: str,
+    unit: int = 0,
+    identification: dict[str, Any] | None = None,
+) -> Calibration:
     """Thresholds of one unit from its flights (:func:`~testbed.run.calibration.calibrate_from`)."""
-    return calibrate_from(flights, campaign.base.fdi.thresholds, key=key)
+    params = dict((identification or {}).get("parameters", {}))
+    fdi = unit_setup(campaign, unit, params) if campaign.base.fdi.thresholds.sequential else None
+    cal = calibrate_from(flights, campaign.base.fdi.thresholds, key=key, fdi=fdi)
+    if identification:
+        cal = replace(cal, parameters=params, identification=dict(identification.get("report", {})))
+    return cal
+
+
+def identification_failure(unit: int, result: dict[str, Any]) -> SimulationError:
+    return SimulationError(f"FDI unit {unit}: {result['failure']}")
 
 
 def sensitivity_task(
@@ -48,7 +108,7 @@ def sensitivity_task(
     """Emulated fault responses on calibration flight ``index`` of ``unit`` (a worker task)."""
     draw = campaign.calibration_draw(unit, index)
     scenario = campaign.scenario(draw)
-    fdi = worker_setup(campaign).fdi_for(scenario, draw.parameter_seed)
+    fdi = unit_setup(campaign, unit, calibration.parameters)
     log = fly(scenario, draw.flight_seed)
     return emulate(fdi, log, calibration, scenario.fdi.thresholds)
 

@@ -174,3 +174,27 @@ def critical_multipliers(
         assert q_arr is not None
         post = {n: float(v) for n, v in zip(names, q_arr)}
     return pre, post
+
+
+def sequential_multipliers(
+    time: np.ndarray, ratios: Mapping[str, np.ndarray], *, live_from: float, onset: float | None
+) -> tuple[dict[str, float], dict[str, float] | None]:
+    """Critical multipliers of the sequential detector: the largest CUSUM statistic over its
+    threshold, ``g / h``, before the onset and from the onset on.
+
+    An alarm is on at multiplier ``m`` while ``g > m h``. Exact for ``m >= 1`` up to the first
+    alarm; after it the filter freezes (:mod:`testbed.run.compensation`), so above the
+    critical value of the first alarming residual the others' values are a lower bound.
+    """
+    t = np.asarray(time, dtype=float)
+    before, after = _segments(t, onset)
+    live = t >= live_from
+    pre: dict[str, float] = {}
+    post: dict[str, float] | None = None if after is None else {}
+    for n, r in ratios.items():
+        u = np.where(live, np.asarray(r, dtype=float), 0.0)
+        pre[n] = float(u[before].max()) if before.any() else 0.0
+        if post is not None:
+            assert after is not None
+            post[n] = float(u[after].max()) if after.any() else 0.0
+    return pre, post

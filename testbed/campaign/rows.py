@@ -27,9 +27,9 @@ from testbed.config import Scenario
 from testbed.config.campaign import Campaign, Group, RunDraw
 from testbed.run import RunResult
 from testbed.run.calibration import Calibration, fly
-from testbed.run.pipeline import score_flight
+from testbed.run.pipeline import score_flight, unit_of
 
-from .critical import critical_multipliers
+from .critical import critical_multipliers, sequential_multipliers
 from .setup import worker_setup
 
 Status = Literal["ok", "diverged", "error", "crashed"]
@@ -169,9 +169,12 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
     score_flight(result, calibration)
     det, ratios, iso = result.detection, result.ratios, result.isolation
     assert det is not None and iso is not None
-    pre, post = critical_multipliers(
-        log.time, ratios, policy.filter, live_from=policy.live_from, onset=scenario.onset
-    )
+    if policy.sequential is not None:
+        pre, post = sequential_multipliers(log.time, ratios, live_from=policy.live_from, onset=scenario.onset)
+    else:
+        pre, post = critical_multipliers(
+            log.time, ratios, policy.filter, live_from=policy.live_from, onset=scenario.onset
+        )
     injected = [h for f in result.injected() for h in f["hypotheses"]]
     by_name = {h.name: h for h in result.hypotheses}
     verdict = result.verdict()
@@ -220,7 +223,7 @@ def run_one(campaign: Campaign, calibrations: Sequence[Calibration], group: Grou
         scenario = campaign.scenario(draw)
         setup = worker_setup(campaign)
         t1 = time.perf_counter()
-        fdi = setup.fdi_for(scenario, draw.parameter_seed)
+        fdi = unit_of(setup.fdi_for(scenario, draw.parameter_seed), calibration)
         seeds = {
             "flight": draw.flight_seed,
             "parameters": draw.parameter_seed,

@@ -30,8 +30,11 @@ from .calibration import (
     CalibrationFlight,
     calibration_flight,
     calibration_record,
+    identification_failure,
+    identify_task,
     pooled_calibration,
     sensitivity_task,
+    threshold_flights,
     with_sensitivity,
 )
 from .execute import Crashed, Engine, make_engine
@@ -104,10 +107,23 @@ def _calibrate(
     if cals is not None:
         log(f"calibration: stored ({len(cals)} FDI unit(s))")
         return cals
-    k, n = campaign.fdi_units, campaign.calibration_flights
-    log(f"calibration: {k} FDI unit(s) x {n} dispersed fault-free flights")
+    k = campaign.fdi_units
+    ident: dict[int, dict[str, Any]] = {}
+    if campaign.base.fdi.identify is not None:
+        fit = campaign.base.fdi.identify.fit_flights
+        log(f"identification: {k} FDI unit(s), each on its first {fit} calibration flights")
+        with _bar(k, 0, "identification", progress) as bar:
+            for u, res in engine.imap(identify_task, (campaign,), [(u,) for u in range(k)]):
+                if isinstance(res, Crashed):
+                    raise SimulationError(f"an identification task crashed its worker: {res.reason}")
+                if "failure" in res:
+                    raise identification_failure(u, res)
+                ident[u] = res
+                bar.update(1)
+    span = threshold_flights(campaign)
+    log(f"calibration: {k} FDI unit(s) x {len(span)} dispersed fault-free flights")
     flights: dict[int, list[CalibrationFlight]] = {u: [] for u in range(k)}
-    tasks = [(u, j) for u in range(k) for j in range(n)]
+    tasks = [(u, j, ident.get(u, {}).get("parameters")) for u in range(k) for j in span]
     with _bar(len(tasks), 0, "calibration", progress) as bar:
         for _, flight in engine.imap(calibration_flight, (campaign,), tasks):
             if isinstance(flight, Crashed):
@@ -117,7 +133,11 @@ def _calibrate(
     pooled = []
     for u in range(k):
         flights[u].sort(key=lambda f: f.index)
-        pooled.append(pooled_calibration(campaign, flights[u], key=f"{key}-unit{u}"))
+        pooled.append(
+            pooled_calibration(campaign, flights[u], key=f"{key}-unit{u}", unit=u, identification=ident.get(u))
+        )
+        for w in pooled[-1].sequential.get("warnings", ()):
+            log(f"calibration: FDI unit {u}: warning: {w}")
     firsts = [next(f.index for f in flights[u] if f.failure is None) for u in range(k)]
     log(f"fault sensitivity: emulated faults on one calibration flight per unit ({k})")
     sens: dict[int, dict[str, dict[str, float]]] = {}

@@ -137,7 +137,8 @@ class Sequential:
     ``false_alarms_per_hour`` of the whole bank from the calibration flights' block maxima over
     ``block`` seconds (:mod:`testbed.run.extremes`). Innovations beyond ``gate`` do not update
     the filter; with ``adapt_noise`` each residual's noise follows its high-frequency level over
-    ``noise_window`` seconds (turbulence).
+    ``noise_window`` seconds (turbulence). With ``whiten`` the normalised innovations are
+    whitened by an AR model fitted on the fault-free calibration flights before the CUSUM.
     """
 
     __pydantic_config__ = CONFIG
@@ -152,6 +153,9 @@ class Sequential:
     block: Annotated[float, Spec(gt=0, le=3600, unit="s", doc="block of the extreme-value fit")] = 30.0
     noise_window: Annotated[float, Spec(gt=0, le=600, unit="s")] = 10.0
     adapt_noise: bool = True
+    whiten: Annotated[
+        int, Spec(ge=0, le=20, doc="largest AR order of the innovations' noise model (BIC; 0: none)")
+    ] = 4
 
     def __post_init__(self) -> None:
         check_fields(self)

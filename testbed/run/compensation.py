@@ -45,9 +45,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
+
+from fdi.noise import ARModel, fit_ar
 
 from .bank import FdiSetup
 
@@ -144,6 +146,7 @@ class TrackerCalibration:
     noise_var: dict[str, float]  #: R_i per frame, at the calibrated high-frequency level
     spread: dict[str, float]  #: calibrated within-frame spread (median)
     offset_std: dict[str, float]  #: prior std of each residual's constant offset
+    ar: dict[str, ARModel] = field(default_factory=dict)  #: noise model of each normalised innovation
 
 
 @dataclass
@@ -152,6 +155,7 @@ class TrackerRun:
 
     time: np.ndarray
     z: dict[str, np.ndarray]  #: normalised innovation per frame (NaN when not a measurement)
+    w: dict[str, np.ndarray]  #: ``z`` whitened by its AR model (what the CUSUM tests)
     innovation: dict[str, np.ndarray]
     g: dict[str, np.ndarray]  #: max(g+, g-) per frame (0 before detection starts)
     biases: dict[str, np.ndarray]  #: bias estimate per frame, by variable
@@ -202,6 +206,17 @@ def track(
                 H_all[:, i, nr + j] = np.nan_to_num(s)
     w = max(1, round(noise_window / dtf))
     z_out = np.full((nr, nf), np.nan)
+    w_out = np.full((nr, nf), np.nan)
+    p_max = max((cal.ar[n].order for n in names if n in cal.ar), default=0)
+    ar_a = np.zeros((nr, p_max))
+    ar_mean = np.zeros(nr)
+    ar_sigma = np.ones(nr)
+    for i, n in enumerate(names):
+        if n in cal.ar:
+            m = cal.ar[n]
+            ar_a[i, : m.order] = m.coefficients
+            ar_mean[i], ar_sigma[i] = m.mean, m.sigma
+    ar_hist = np.zeros((nr, p_max))  # past demeaned z, most recent first (0: no history)
     e_out = np.full((nr, nf), np.nan)
     g_out = np.zeros((nr, nf))
     b_out = np.zeros((nb, nf))
@@ -243,9 +258,17 @@ def track(
         idx = np.flatnonzero(ok)
         z_out[idx, k] = z
         e_out[idx, k] = e
+        zd = np.full(nr, np.nan)
+        zd[idx] = z - ar_mean[idx]
+        wk = (zd - (ar_a * ar_hist).sum(1)) / ar_sigma
+        if p_max:
+            ar_hist = np.roll(ar_hist, 1, axis=1)
+            ar_hist[:, 0] = zd
+            ar_hist[~np.isfinite(zd)] = 0.0  # a gap restarts the recursion
+        w_out[idx, k] = wk[idx]
         if t >= live_from:
             zz = np.zeros(nr)
-            zz[idx] = z
+            zz[idx] = wk[idx]
             gp = np.maximum(0.0, gp + zz - drift)
             gm = np.maximum(0.0, gm - zz - drift)
             g_out[:, k] = np.maximum(gp, gm)
@@ -266,6 +289,7 @@ def track(
     return TrackerRun(
         time=fr.time,
         z={n: z_out[i] for i, n in enumerate(names)},
+        w={n: w_out[i] for i, n in enumerate(names)},
         innovation={n: e_out[i] for i, n in enumerate(names)},
         g={n: g_out[i] for i, n in enumerate(names)},
         biases={v: b_out[j] for j, v in enumerate(bnames)},
@@ -326,3 +350,36 @@ def calibrate_tracker(
             new[n] = v if math.isfinite(v) and v > 0 else noise[n]
         cal = TrackerCalibration(tuple(usable), new, spread, offset)
     return cal
+
+
+def whiten_tracker(
+    flights: Sequence[Frames],
+    cal: TrackerCalibration,
+    biases: Sequence[BiasState],
+    *,
+    settling: float,
+    live_from: float,
+    max_order: int,
+    noise_window: float = 10.0,
+    adapt: bool = True,
+    gate: float = 3.0,
+) -> TrackerCalibration:
+    """The tracker with an AR noise model (order by BIC, up to ``max_order``) of each
+    residual's normalised innovation, fitted on fault-free flights (:func:`fdi.noise.fit_ar`)."""
+    zs: dict[str, list[np.ndarray]] = {n: [] for n in cal.residuals}
+    for f in flights:
+        run = track(
+            f,
+            cal,
+            biases,
+            settling=settling,
+            live_from=live_from,
+            drift=0.0,
+            noise_window=noise_window,
+            adapt=adapt,
+            gate=gate,
+        )
+        for n in cal.residuals:
+            zs[n].append(run.z[n][f.time >= live_from])
+    ar = {n: fit_ar(zs[n], max_order=max_order) for n in cal.residuals}
+    return replace(cal, ar=ar)

@@ -183,8 +183,13 @@ def unit_of(fdi: FdiSetup, cal: Calibration) -> FdiSetup:
     """The FDI unit a calibration belongs to: with its identified parameters, when it has any."""
     if not cal.parameters:
         return fdi
+    return with_parameters(fdi, cal.parameters)
+
+
+def with_parameters(fdi: FdiSetup, parameters: dict[str, float]) -> FdiSetup:
+    """The unit with some parameter values replaced (its bank is not rebuilt)."""
     values = dict(fdi.parameters)
-    values.update(cal.parameters)
+    values.update(parameters)
     nominal = fdi.model.symbolic.parameters if fdi.model.symbolic is not None else {}
     factors = {k: (v / nominal[k] if nominal.get(k) else 1.0) for k, v in values.items()}
     return replace(fdi, bank=fdi.bank.with_parameters(values), parameters=values, factors=factors)

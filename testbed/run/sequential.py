@@ -23,12 +23,21 @@ from typing import Any
 import numpy as np
 
 from fdi.identify import Identification, identify
+from fdi.noise import ARModel
 from testbed.config import Identify, Scenario, Sequential, ThresholdPolicy
 from testbed.errors import SimulationError
 
 from .bank import FdiSetup
 from .calibration import drift_ratio
-from .compensation import Frames, TrackerCalibration, bias_states, calibrate_tracker, frames, track
+from .compensation import (
+    Frames,
+    TrackerCalibration,
+    bias_states,
+    calibrate_tracker,
+    frames,
+    track,
+    whiten_tracker,
+)
 from .detection import ResidualDetection, RunDetection, condition, score_run
 from .extremes import rate_thresholds
 
@@ -137,6 +146,7 @@ class SequentialCalibration:
     def to_json(self) -> dict[str, Any]:
         d = asdict(self)
         d["tracker"]["residuals"] = list(self.tracker.residuals)
+        d["tracker"]["ar"] = {n: m.to_json() for n, m in self.tracker.ar.items()}
         d["warnings"] = list(self.warnings)
         return d
 
@@ -144,7 +154,11 @@ class SequentialCalibration:
     def from_json(cls, d: Mapping[str, Any]) -> SequentialCalibration:
         t = d["tracker"]
         tracker = TrackerCalibration(
-            tuple(t["residuals"]), dict(t["noise_var"]), dict(t["spread"]), dict(t["offset_std"])
+            tuple(t["residuals"]),
+            dict(t["noise_var"]),
+            dict(t["spread"]),
+            dict(t["offset_std"]),
+            {n: ARModel.from_json(m) for n, m in t.get("ar", {}).items()},
         )
         return cls(
             tracker=tracker,
@@ -211,6 +225,18 @@ def calibrate_sequential(
     if not tracker.residuals:
         raise SimulationError(
             "sequential calibration: every residual is excluded (drifting, degenerate or not finite)"
+        )
+    if cfg.whiten:
+        tracker = whiten_tracker(
+            fr,
+            tracker,
+            biases,
+            settling=policy.settling,
+            live_from=policy.live_from,
+            max_order=cfg.whiten,
+            noise_window=cfg.noise_window,
+            adapt=cfg.adapt_noise,
+            gate=cfg.gate,
         )
     stats = []
     for f in fr:
