@@ -71,7 +71,7 @@ from .dispersion import (
     number,
 )
 from .loader import SchemaPatch, build, read_document, shorthand
-from .scenario import Scenario, ThresholdPolicy, jsonable, load_scenario, require_name
+from .scenario import Scenario, ThresholdPolicy, check_name, jsonable, load_scenario, require_name
 from .truth import fault_form, fault_schema
 
 Group = Literal["calibration", "faulty", "fault_free", "unit"]
@@ -365,6 +365,11 @@ def run_id(group: str, index: int) -> str:
     return f"{group}-{index:05d}"
 
 
+#: Longest campaign name: a run's scenario is ``<campaign>-calibration-00000`` (a portable
+#: name of at most 100 characters).
+MAX_NAME = 100 - len("-calibration-00000")
+
+
 def child_sequence(root: int, group: Group, *index: int) -> np.random.SeedSequence:
     """The sequence of ``group``'s member ``index``, as spawned from the root.
 
@@ -414,6 +419,14 @@ class Campaign:
 
     def __post_init__(self) -> None:
         require_name(self)
+        longest = f"{self.name}-{run_id('calibration', 99_999)}"  # the longest run scenario name
+        if check_name(longest):
+            raise fail(
+                self,
+                "name",
+                f"a campaign name has at most {MAX_NAME} characters (its runs are named "
+                f"<campaign>-<run id>, such as <campaign>-calibration-00000), got {len(self.name)}",
+            )
         ints = {
             "root_seed": (self.root_seed, 2**63 - 1, ("root_seed",)),
             "faulty_runs": (self.faulty_runs, 99_999, ("runs", "faulty")),
@@ -674,6 +687,9 @@ def parse_campaign(doc: YamlDoc, *, base_dir: Path | None = None) -> Campaign:
     E = CampaignError
     f = build(CampaignFile, doc, error=E)
     src = Path(doc.source)
+    problem = check_name(f.name if f.name is not None else src.stem)
+    if problem:  # before the base scenario is read
+        raise doc.fail(E, ("name",) if f.name is not None else (), problem)
     base = _base(doc, f.base, base_dir if base_dir is not None else src.parent)
     if f.thresholds is not None:
         given = [

@@ -63,9 +63,10 @@ def require_name(obj: Any) -> None:
 def check_name(name: str) -> str | None:
     """Why ``name`` cannot be a scenario or campaign name (None if it can)."""
     if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
+        shown = repr(name) if not isinstance(name, str) or len(name) <= 60 else f"{name[:40]!r}... ({len(name)} characters)"
         return (
             f"expected a portable name (letters, digits, '_', '.', '-'; at most 100 characters, not "
-            f"starting with '.' or '-': it names the result folder), got {name!r}"
+            f"starting with '.' or '-': it names the result folder), got {shown}"
         )
     return None
 
@@ -447,10 +448,21 @@ def _aircraft(doc: YamlDoc, f: ScenarioFile) -> str:
     return f.aircraft
 
 
+def _name(doc: YamlDoc, f: ScenarioFile) -> str:
+    """The scenario's name (its ``name:``, else the file's stem), checked before anything
+    else is built from the document."""
+    name = f.name if f.name is not None else Path(doc.source).stem
+    problem = check_name(name)
+    if problem:
+        where = ("name",) if f.name is not None else ()
+        raise doc.fail(ScenarioError, where, problem + ("" if f.name is not None else " (the file name)"))
+    return name
+
+
 def truth_scenario(doc: YamlDoc) -> TruthScenario:
     """The truth side of a parsed scenario document (the FDI section is validated too)."""
     f = build(ScenarioFile, doc)
-    name = f.name if f.name is not None else Path(doc.source).stem
+    name = _name(doc, f)
     truth = truth_config(f.flight, sensor_specs(f.sensors, doc), f.faults, _aircraft(doc, f), doc)
     return TruthScenario(name=name, seed=f.seed, truth=truth)
 
@@ -470,10 +482,7 @@ def parse_scenario(doc: YamlDoc, *, base: Path | None = None) -> Scenario:
     f = build(ScenarioFile, doc)
     src = Path(doc.source)
     base = base if base is not None else src.parent
-    name = f.name if f.name is not None else src.stem
-    problem = check_name(name)
-    if problem:
-        raise doc.fail(E, ("name",) if f.name is not None else (), problem)
+    name = _name(doc, f)
     aircraft = _aircraft(doc, f)
     if not f.model:
         raise doc.fail(E, ("model",), "expected a model name or file")
