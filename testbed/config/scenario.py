@@ -63,7 +63,11 @@ def require_name(obj: Any) -> None:
 def check_name(name: str) -> str | None:
     """Why ``name`` cannot be a scenario or campaign name (None if it can)."""
     if not isinstance(name, str) or not NAME_PATTERN.fullmatch(name):
-        shown = repr(name) if not isinstance(name, str) or len(name) <= 60 else f"{name[:40]!r}... ({len(name)} characters)"
+        shown = (
+            repr(name)
+            if not isinstance(name, str) or len(name) <= 60
+            else f"{name[:40]!r}... ({len(name)} characters)"
+        )
         return (
             f"expected a portable name (letters, digits, '_', '.', '-'; at most 100 characters, not "
             f"starting with '.' or '-': it names the result folder), got {shown}"
