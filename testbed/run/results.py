@@ -212,20 +212,39 @@ def human_summary(s: dict[str, Any]) -> str:
 
 
 def run_id(result: RunResult) -> str:
+    """``<date>-<time>-seed<seed>``: the folder name of a run (made unique by :func:`claim`)."""
     return f"{time.strftime('%Y%m%d-%H%M%S')}-seed{result.scenario.seed}"
 
 
+def claim(parent: Path, rid: str) -> Path:
+    """Create and return ``parent/rid``, or ``parent/rid-2``, ``rid-3``, ... if taken.
+
+    ``mkdir`` is atomic: of several processes claiming the same id, exactly one gets it and
+    the others move on to the next suffix, so two runs into one results folder never share
+    (or fight over) a run folder.
+    """
+    for k in range(1, 100_000):
+        path = parent / (rid if k == 1 else f"{rid}-{k}")
+        try:
+            path.mkdir()
+        except FileExistsError:
+            continue
+        return path
+    raise OSError(f"{parent}: no free run folder for '{rid}'")
+
+
 def write_results(result: RunResult, results: Path, *, plot: bool = True, run: str | None = None) -> Path:
-    """Write ``results/<scenario>/<run-id>/`` atomically and return its path."""
+    """Write ``results/<scenario>/<run-id>/`` atomically and return its path.
+
+    The files are written in a temporary folder, then the run id is claimed (:func:`claim`)
+    and the temporary folder renamed onto the claimed, empty one: a reader never sees a
+    half-written run, and concurrent runs (same scenario, seed and second) each keep their
+    own folder.
+    """
     parent = results / result.scenario.name
     parent.mkdir(parents=True, exist_ok=True)
     rid = run or run_id(result)
-    final = parent / rid
-    k = 1
-    while final.exists():
-        k += 1
-        final = parent / f"{rid}-{k}"
-    tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{final.name}.", suffix=".tmp"))
+    tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{rid}.", suffix=".tmp"))
     try:
         s = summary(result)
         (tmp / SUMMARY).write_text(json.dumps(s, indent=1) + "\n", encoding="utf-8")
@@ -238,7 +257,12 @@ def write_results(result: RunResult, results: Path, *, plot: bool = True, run: s
                 from .plotting import plot_run
 
                 plot_run(tmp)
-        os.replace(tmp, final)
+        final = claim(parent, rid)
+        try:
+            os.replace(tmp, final)  # onto our own empty folder: allowed, atomic
+        except BaseException:
+            final.rmdir()
+            raise
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
