@@ -2,15 +2,23 @@
 
 A calibration is keyed by everything it depends on: the scenario minus its faults, name and
 description (the root seed included), the model's structure hash, the bank, and the code
-version (a digest of the sources that shape flights, residuals and thresholds). Entries are
-JSON, written atomically (temporary file, then rename), so a crashed run never leaves a
-half-written entry.
+version (a digest of the sources that shape flights, residuals and thresholds). The entry's
+file is named by that key alone (``calibration-<key>.json``), so renaming a scenario reuses
+its calibration.
+
+Entries are checked, never trusted. They are JSON written atomically (temporary file, then
+rename), so a crashed run never leaves a half-written entry, and each holds the SHA-256 of
+its own content (:func:`write_checked_json`). An entry that does not parse, is not what its
+key says or fails its checksum is rebuilt, with a one-line note on stderr
+(:func:`read_checked_json` says why it is unusable).
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -54,10 +62,82 @@ def cache_dir(results: Path) -> Path:
 
 
 def read_json(path: Path) -> Any | None:
+    """The JSON content of ``path``; None when it is missing or does not parse (not UTF-8,
+    truncated, not JSON)."""
     try:
         return json.loads(path.read_text(encoding="utf-8"))
-    except (FileNotFoundError, json.JSONDecodeError):
+    except (FileNotFoundError, IsADirectoryError, ValueError):  # JSONDecodeError, UnicodeDecodeError
         return None
+
+
+class Unusable(Exception):
+    """A cache entry or stored file that cannot be used (the message says why)."""
+
+
+def json_digest(data: Any) -> str:
+    """SHA-256 of the canonical JSON form of ``data`` (sorted keys, no spaces)."""
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def write_checked_json(path: Path, content: dict[str, Any]) -> None:
+    """Write ``content`` plus a ``sha256`` of it, atomically (see :func:`read_checked_json`)."""
+    write_json_atomic(path, {**content, "sha256": json_digest(content)})
+
+
+def read_checked_json(path: Path, *, required: bool = True) -> dict[str, Any] | None:
+    """The content written by :func:`write_checked_json` (without its ``sha256``).
+
+    Returns None when ``path`` does not exist. A file without a checksum is accepted when
+    ``required`` is false (written by an earlier version; the caller validates it).
+
+    Raises
+    ------
+    Unusable
+        The file cannot be read, is not UTF-8 JSON, is not an object, or fails its checksum.
+    """
+    try:
+        raw = path.read_bytes()
+    except FileNotFoundError:
+        return None
+    except OSError as exc:
+        raise Unusable(f"cannot be read ({exc.strerror or exc})") from None
+    try:
+        data = json.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise Unusable("is not UTF-8 text") from None
+    except ValueError as exc:
+        raise Unusable(f"is not valid JSON ({exc}; {len(raw)} bytes: truncated?)") from None
+    if not isinstance(data, dict):
+        raise Unusable(f"holds a JSON {type(data).__name__}, not an object")
+    digest = data.pop("sha256", None)
+    if digest is None:
+        if required:
+            raise Unusable("has no checksum")
+        return data
+    try:
+        ok = isinstance(digest, str) and json_digest(data) == digest
+    except ValueError:  # NaN or infinity: never written by json_digest's writer
+        ok = False
+    if not ok:
+        raise Unusable("fails its checksum (altered or damaged)")
+    return data
+
+
+def note(message: str) -> None:
+    """A one-line note on stderr (a cache entry or stored file set aside, rebuilt or redone)."""
+    print(f"testbed: {message}", file=sys.stderr, flush=True)
+
+
+def set_aside(path: Path, suffix: str = ".corrupt") -> Path:
+    """Rename ``path`` to ``<path><suffix>`` (or ``<path><suffix>-2``, ...) and return the new
+    name: the file is kept for inspection but no longer read."""
+    for k in range(1, 10_000):
+        target = path.with_name(path.name + suffix + ("" if k == 1 else f"-{k}"))
+        if not target.exists():
+            os.replace(path, target)
+            return target
+    raise OSError(f"{path}: too many set-aside copies")
 
 
 def write_json_atomic(path: Path, data: Any) -> None:
@@ -77,18 +157,29 @@ def all_generators(
     model: StructuralModel, shipped: Path, results: Path | None = None
 ) -> tuple[list[str], list[ResidualGenerator]]:
     """Every valid generator the fault-driven search finds on the well-conditioned var_s
-    (``bank: all``), cached by model hash."""
+    (``bank: all``), cached by model hash; a damaged cache entry is rebuilt."""
+    from fdi.errors import ModelError
     from fdi.model.conditioning import singular_edges, well_conditioned
     from fdi.resgen.selection import select_residual_generators
 
     folder = cache_dir(results if results is not None else Path("results"))
     path = folder / f"bank-all-{model.name}-{structure_hash(model)}-wc.json"
     if path.is_file():
-        return load_bank_spec(path, model)
+        try:
+            return load_bank_spec(path, model)
+        except (ModelError, ValueError) as exc:  # ValueError: not UTF-8
+            note(f"bank cache entry {path} is unusable ({exc}); rebuilding")
     edges = singular_edges(model)
     sel = select_residual_generators(well_conditioned(model, edges))
     folder.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    write_bank_spec(model, sel.candidates, tmp, selection={"method": "all candidates"}, excluded_edges=edges)
-    os.replace(tmp, path)
+    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+    os.close(fd)
+    try:
+        write_bank_spec(
+            model, sel.candidates, Path(tmp), selection={"method": "all candidates"}, excluded_edges=edges
+        )
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
     return load_bank_spec(path, model)

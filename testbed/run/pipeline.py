@@ -24,7 +24,7 @@ from testbed.config.binding import binding_digest
 from testbed.truth import FlightLog
 
 from .bank import FdiSetup, build_fdi, seed_streams
-from .cache import cache_dir, code_version, read_json, write_json_atomic
+from .cache import Unusable, cache_dir, code_version, note, read_checked_json, write_checked_json
 from .calibration import Calibration, calibrate, fly
 from .detection import RunDetection, detect
 from .isolation import Hypothesis, Isolation, hypotheses, isolate, isolation_verdict
@@ -133,16 +133,50 @@ def observed_signs(
     return out
 
 
+def calibration_file(results: Path, key: str) -> Path:
+    """The cache entry of calibration ``key``: named by the key alone (the content), so a
+    renamed scenario, or another scenario with the same fault-free flight, reuses it."""
+    return cache_dir(results) / f"calibration-{key}.json"
+
+
+def cached_calibration(path: Path, key: str, names: tuple[str, ...]) -> Calibration | None:
+    """The calibration stored at ``path`` if it is usable: None when there is none.
+
+    Raises
+    ------
+    Unusable
+        The entry does not parse, fails its checksum, holds another key or does not
+        calibrate exactly the residuals ``names``.
+    """
+    data = read_checked_json(path)
+    if data is None:
+        return None
+    if data.get("key") != key:
+        raise Unusable(f"holds calibration {data.get('key')!r}, not {key!r}")
+    try:
+        cal = Calibration.from_json(data["calibration"])
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise Unusable(f"is not a calibration ({type(exc).__name__}: {exc})") from None
+    if cal.key != key or sorted(cal.residuals) != sorted(names):
+        raise Unusable("does not calibrate this bank's residuals")
+    return cal
+
+
 def calibration_for(
     scenario: Scenario, fdi: FdiSetup, seeds: tuple[int, ...], results: Path, progress: Progress | None
 ) -> Calibration:
+    """The scenario's calibration: from the cache when a usable entry exists, else flown
+    (and stored). A damaged entry is rebuilt, with a note on stderr."""
     key = scenario.calibration_key(
         fdi.model_hash, fdi.bank_hash(), binding_digest(scenario.model), code_version()
     )
-    path = cache_dir(results) / f"{scenario.name}-{key}.json"
-    data = read_json(path)
-    if data is not None and data.get("key") == key:
-        cal = Calibration.from_json(data)
+    path = calibration_file(results, key)
+    try:
+        cal = cached_calibration(path, key, fdi.names)
+    except Unusable as why:  # rebuilt below, replacing the entry
+        cal = None
+        note(f"calibration cache entry {path} {why}; calibrating again")
+    if cal is not None:
         if progress:
             progress(f"calibration: cached ({len(cal.seeds)} flights, {path})")
         return cal
@@ -152,7 +186,7 @@ def calibration_for(
     cal, first = calibrate(scenario, fdi, seeds, key=key, progress=progress)
     sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
     cal = replace(cal, sensitivity=sens)
-    write_json_atomic(path, cal.to_json())
+    write_checked_json(path, {"key": key, "calibration": cal.to_json()})
     return cal
 
 
