@@ -38,7 +38,15 @@ __version__ = "0.1.0"
 #: Public name -> the module that defines it.
 _API: dict[str, str] = {
     **dict.fromkeys(
-        ("load_scenario", "scenario_from_text", "Scenario", "load_campaign", "Campaign", "load_binding", "ModelBinding"),
+        (
+            "load_scenario",
+            "scenario_from_text",
+            "Scenario",
+            "load_campaign",
+            "Campaign",
+            "load_binding",
+            "ModelBinding",
+        ),
         "testbed.config",
     ),
     **dict.fromkeys(("TruthModel", "TruthConfig", "FlightLog", "FaultSpec"), "testbed.truth"),

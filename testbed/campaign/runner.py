@@ -23,7 +23,7 @@ from typing import Any
 from testbed.config.binding import binding_digest
 from testbed.config.campaign import Campaign, ExecutorConfig, run_id
 from testbed.errors import SimulationError
-from testbed.run.cache import code_version, read_json, write_json_atomic
+from testbed.run.cache import code_version, write_json_atomic
 from testbed.run.calibration import Calibration
 
 from .calibration import (
@@ -37,7 +37,7 @@ from .calibration import (
 from .execute import Crashed, Engine, make_engine
 from .rows import Row, RunOutcome, failed_row, run_one
 from .stats import campaign_summary, format_summary
-from .store import CALIBRATION_FILE, CampaignFolder
+from .store import CampaignFolder
 
 SUMMARY_FILE = "summary.json"
 #: Campaign modules whose code shapes a row (a change invalidates stored rows).
@@ -213,7 +213,7 @@ def run_campaign(
                 f"interrupted: {len(rows)} of {len(planned)} runs stored; run the same command again to resume"
             )
             raise KeyboardInterrupt
-        summary = campaign_summary(record, rows, read_json(folder.path / CALIBRATION_FILE))
+        summary = campaign_summary(record, rows, folder.calibration_record())
         write_json_atomic(folder.path / SUMMARY_FILE, summary)
         if report:
             from .report import write_report
@@ -238,7 +238,7 @@ def rebuild(folder: Path, *, report: bool = True) -> dict[str, Any]:
     from .store import load_rows
 
     record, rows = load_rows(folder)
-    summary = campaign_summary(record, rows, read_json(Path(folder) / CALIBRATION_FILE))
+    summary = campaign_summary(record, rows, CampaignFolder(folder).calibration_record())
     write_json_atomic(Path(folder) / SUMMARY_FILE, summary)
     if report:
         from .report import write_report

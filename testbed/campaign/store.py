@@ -14,6 +14,14 @@ so an interrupted campaign (Ctrl-C, SIGKILL, a power cut of the process) leaves 
 only. A run's file is named by its run id: re-running the same command skips the runs whose
 file exists, so a run is never executed twice to completion nor counted twice. The folder
 is locked (``flock``) while a campaign writes to it; the lock dies with its process.
+
+Stored files are checked, never trusted. A run file holds the SHA-256 of its content and
+the fingerprint of its campaign; on a resume, a run file that cannot be read, does not
+parse, fails its checksum, holds another run or another campaign's run, or whose row does
+not validate, is set aside (renamed ``<run-id>.json.corrupt``, with a note on stderr) and
+the run is done again. A damaged ``calibration.json`` is set aside and recalibrated, a
+damaged ``campaign.json`` set aside and written anew. Without the lock (``testbed report``)
+a damaged run file is an error naming it.
 """
 
 from __future__ import annotations
@@ -21,15 +29,25 @@ from __future__ import annotations
 import fcntl
 import json
 import os
+import re
 import tempfile
 import time
 from collections.abc import Iterable
+from dataclasses import fields
 from pathlib import Path
 from typing import Any
 
 from testbed.config.campaign import Campaign, run_id
 from testbed.errors import CampaignError
-from testbed.run.cache import read_json, write_json_atomic
+from testbed.run.cache import (
+    Unusable,
+    json_digest,
+    note,
+    read_checked_json,
+    read_json,
+    set_aside,
+    write_json_atomic,
+)
 from testbed.run.calibration import Calibration
 
 from .rows import Row, RunOutcome
@@ -40,6 +58,57 @@ RUNS_DIR = "runs"
 ROWS_FILE = "rows.parquet"
 TIMINGS_FILE = "timings.csv"
 LOCK_FILE = ".lock"
+#: Suffix of a set-aside (unusable) file.
+CORRUPT = ".corrupt"
+_RUN_ID = re.compile(r"(faulty|fault_free)-(\d{5})")
+_ROW_ADAPTER: Any = None
+
+
+def _validated_row(d: Any) -> Row:
+    """The :class:`Row` of a run file's ``row``, which must be exactly a row's JSON form
+    (every field, of its type, nothing else).
+
+    Raises
+    ------
+    Unusable
+        What is wrong, in one line.
+    """
+    global _ROW_ADAPTER
+    from pydantic import TypeAdapter, ValidationError
+
+    if _ROW_ADAPTER is None:
+        _ROW_ADAPTER = TypeAdapter(Row)
+    if not isinstance(d, dict):
+        raise Unusable(f"has no row object (got {type(d).__name__})")
+    missing = [f.name for f in fields(Row) if f.name not in d]
+    extra = sorted(set(d) - {f.name for f in fields(Row)})
+    if missing or extra:
+        raise Unusable(
+            f"holds a row with {'missing fields ' + str(missing) if missing else ''}"
+            f"{' and ' if missing and extra else ''}{'unknown fields ' + str(extra) if extra else ''}"
+        )
+    try:
+        row = _ROW_ADAPTER.validate_python(d)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        where = ".".join(str(x) for x in first["loc"])
+        raise Unusable(f"holds an invalid row ({where}: {first['msg']})") from None
+    if not _same(row.to_json(), d):  # nothing was coerced ("1" for 1, 1 for True, ...)
+        raise Unusable("holds a row whose values are not of their fields' types")
+    return Row.from_json(d)
+
+
+def _same(a: Any, b: Any) -> bool:
+    """``a == b`` for JSON values, with ``1 == 1.0`` but ``1 != True`` and ``nan == nan``."""
+    if isinstance(a, bool) or isinstance(b, bool):
+        return type(a) is type(b) and a == b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        return a == b or (a != a and b != b)
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b, strict=True))
+    return type(a) is type(b) and a == b
 
 
 class CampaignFolder:
@@ -49,6 +118,7 @@ class CampaignFolder:
         self.path = Path(path)
         self.runs = self.path / RUNS_DIR
         self._lock: Any = None
+        self._fingerprint: str | None = None
 
     # ----------------------------------------------------------------- lifecycle
     def __enter__(self) -> CampaignFolder:
@@ -82,6 +152,9 @@ class CampaignFolder:
         """
         path = self.path / CAMPAIGN_FILE
         old = read_json(path)
+        if path.exists() and not isinstance(old, dict):
+            self._set_aside(path, "does not parse as a campaign record", "written anew")
+            old = None
         if old is not None and old.get("fingerprint") != fingerprint:
             what = (
                 "the code changed"
@@ -90,8 +163,9 @@ class CampaignFolder:
                     "the campaign differs (base scenario, root seed, calibration flights, faults or dispersions)"
                 )
             )
+            held = old.get("campaign")
             raise CampaignError(
-                f"{self.path} holds campaign '{old.get('campaign', {}).get('name')}' with fingerprint "
+                f"{self.path} holds campaign '{held.get('name') if isinstance(held, dict) else None}' with fingerprint "
                 f"{old.get('fingerprint')}, not {fingerprint}: {what}. Use another --out, or delete the folder."
             )
         write_json_atomic(
@@ -104,37 +178,129 @@ class CampaignFolder:
                 "campaign": campaign.to_dict(),
             },
         )
+        self._fingerprint = fingerprint
         return old is not None
 
+    def _set_aside(self, path: Path, why: str, then: str) -> None:
+        """Rename an unusable file out of the way (we hold the lock), with a note."""
+        aside = set_aside(path, CORRUPT)
+        note(f"{path} {why}; set aside as {aside.name}; {then}")
+
     def record(self) -> dict[str, Any]:
-        data = read_json(self.path / CAMPAIGN_FILE)
-        if data is None:
+        """``campaign.json``, its structure checked."""
+        path = self.path / CAMPAIGN_FILE
+        if not path.is_file():
             raise CampaignError(f"{self.path}: no {CAMPAIGN_FILE} (not a campaign folder)")
+        data = read_json(path)
+        try:
+            runs = data["campaign"]["runs"]
+            ok = isinstance(data["campaign"]["name"], str) and all(
+                type(runs[g]) is int and 0 <= runs[g] <= 99_999 for g in ("faulty", "fault_free")
+            )
+        except (KeyError, TypeError):
+            ok = False
+        if not ok:
+            raise CampaignError(
+                f"{path} is damaged (not a campaign record); run the campaign again on this folder to rewrite it"
+            )
         return data
 
     # ----------------------------------------------------------------- calibration
     def calibrations(self, key: str) -> list[Calibration] | None:
-        """The stored calibration of every FDI unit (None if missing or of another campaign)."""
-        data = read_json(self.path / CALIBRATION_FILE)
-        if data is None or data.get("key") != key:
+        """The stored calibration of every FDI unit (None if missing, of another campaign or
+        damaged: a damaged file is set aside, so the campaign calibrates again)."""
+        path = self.path / CALIBRATION_FILE
+        try:
+            data = read_checked_json(path, required=False)
+            if data is None or data.get("key") != key:
+                return None
+            cals = [Calibration.from_json(u) for u in data["units"]]
+            if not cals:
+                raise ValueError("no FDI unit")
+            return cals
+        except Unusable as why:
+            problem = str(why)
+        except (KeyError, TypeError, ValueError, AttributeError) as exc:
+            problem = f"is not a calibration record ({type(exc).__name__}: {exc})"
+        if self._lock is None:
+            raise CampaignError(f"{path} {problem}")
+        self._set_aside(path, problem, "calibrating again")
+        return None
+
+    def calibration_record(self) -> dict[str, Any] | None:
+        """``calibration.json`` as written (for the statistics), or None if it is unusable."""
+        try:
+            data = read_checked_json(self.path / CALIBRATION_FILE, required=False)
+        except Unusable:
             return None
-        return [Calibration.from_json(u) for u in data["units"]]
+        return data if data is not None and isinstance(data.get("units"), list) else None
 
     def write_calibration(self, record: dict[str, Any]) -> None:
         write_json_atomic(self.path / CALIBRATION_FILE, record)
 
     # ----------------------------------------------------------------- runs
+    def _files(self) -> list[Path]:
+        return sorted(p for p in self.runs.glob("*.json") if not p.name.startswith("."))
+
+    def read_run(self, path: Path) -> RunOutcome:
+        """The outcome stored in run file ``path``, checked.
+
+        Raises
+        ------
+        Unusable
+            The file cannot be read or parsed, fails its checksum, holds another run (or a
+            run of another campaign, once :meth:`bind` has run), or its row is invalid.
+        """
+        d = read_checked_json(path, required=False)  # files of earlier versions have no checksum
+        if d is None:
+            raise Unusable("has disappeared")
+        row = _validated_row(d.get("row"))
+        if row.run_id != path.stem:
+            raise Unusable(f"holds run '{row.run_id}'")
+        m = _RUN_ID.fullmatch(row.run_id)
+        if m is None or (row.group, row.index) != (m.group(1), int(m.group(2))):
+            raise Unusable(
+                f"holds a row of group {row.group!r} and index {row.index!r} under id '{row.run_id}'"
+            )
+        fp = d.get("fingerprint")
+        if fp is not None and self._fingerprint is not None and fp != self._fingerprint:
+            raise Unusable(f"holds a run of another campaign (fingerprint {fp!r})")
+        timing = d.get("timing", {})
+        if not isinstance(timing, dict) or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in timing.values()
+        ):
+            raise Unusable("holds invalid timings")
+        return RunOutcome(row=row, timing=timing)
+
+    def _checked(self, path: Path) -> RunOutcome | None:
+        """:meth:`read_run`, with a damaged file set aside (None) under the lock, or an error
+        naming it without the lock."""
+        try:
+            return self.read_run(path)
+        except Unusable as why:
+            if self._lock is None:
+                raise CampaignError(
+                    f"{path} {why}: run the campaign again on this folder to redo that run"
+                ) from None
+            self._set_aside(path, str(why), "the run will be done again")
+            return None
+
     def done(self) -> set[str]:
-        """Run ids with a finished file."""
-        return {p.stem for p in self.runs.glob("*.json") if not p.name.startswith(".")}
+        """Run ids with a finished, valid file (a damaged one is set aside: see :meth:`read_run`)."""
+        return {p.stem for p in self._files() if self._checked(p) is not None}
 
     def write_run(self, outcome: RunOutcome) -> None:
-        """Write one run's file atomically (temporary name, then rename)."""
+        """Write one run's file atomically (temporary name, then rename), with a checksum and
+        the campaign's fingerprint."""
         rid = outcome.row.run_id
+        content: dict[str, Any] = {"row": outcome.row.to_json(), "timing": outcome.timing}
+        if self._fingerprint is not None:
+            content["fingerprint"] = self._fingerprint
+        content["sha256"] = json_digest(content)
         fd, tmp = tempfile.mkstemp(dir=self.runs, prefix=f".{rid}.", suffix=".tmp")
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as f:
-                json.dump({"row": outcome.row.to_json(), "timing": outcome.timing}, f, sort_keys=True)
+                json.dump(content, f, sort_keys=True)
                 f.write("\n")
             os.replace(tmp, self.runs / f"{rid}.json")
         except BaseException:
@@ -143,21 +309,15 @@ class CampaignFolder:
 
     def outcomes(self, ids: Iterable[str] | None = None) -> list[RunOutcome]:
         """Stored runs: those of ``ids`` in that order (missing ones skipped), or every stored
-        run in file-name order."""
-        if ids is None:
-            paths = sorted(p for p in self.runs.glob("*.json") if not p.name.startswith("."))
-        else:
-            paths = [self.runs / f"{i}.json" for i in ids]
+        run in file-name order. Each file is checked (:meth:`read_run`)."""
+        paths = self._files() if ids is None else [self.runs / f"{i}.json" for i in ids]
         out = []
         for p in paths:
-            try:
-                d = json.loads(p.read_text(encoding="utf-8"))
-            except FileNotFoundError:
+            if not p.is_file():
                 continue
-            row = Row.from_json(d["row"])
-            if row.run_id != p.stem:
-                raise CampaignError(f"{p}: holds run '{row.run_id}'")
-            out.append(RunOutcome(row=row, timing=d.get("timing", {})))
+            o = self._checked(p)
+            if o is not None:
+                out.append(o)
         return out
 
     def merge(self, ids: Iterable[str]) -> Path:
@@ -205,7 +365,7 @@ def load_rows(folder: Path) -> tuple[dict[str, Any], list[Row]]:
     cf = CampaignFolder(folder)
     record = cf.record()
     ids = planned_ids(record)
-    if cf.runs.is_dir() and any(cf.runs.glob("*.json")):
+    if cf.runs.is_dir() and any(cf._files()):
         return record, [o.row for o in cf.outcomes(ids)]
     rows_path = Path(folder) / ROWS_FILE
     if not rows_path.is_file():

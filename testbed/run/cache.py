@@ -75,8 +75,9 @@ class Unusable(Exception):
 
 
 def json_digest(data: Any) -> str:
-    """SHA-256 of the canonical JSON form of ``data`` (sorted keys, no spaces)."""
-    text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    """SHA-256 of the canonical JSON form of ``data`` (sorted keys, no spaces; infinities
+    and NaN as Python's ``json`` writes and reads them)."""
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -115,11 +116,7 @@ def read_checked_json(path: Path, *, required: bool = True) -> dict[str, Any] | 
         if required:
             raise Unusable("has no checksum")
         return data
-    try:
-        ok = isinstance(digest, str) and json_digest(data) == digest
-    except ValueError:  # NaN or infinity: never written by json_digest's writer
-        ok = False
-    if not ok:
+    if not isinstance(digest, str) or json_digest(data) != digest:
         raise Unusable("fails its checksum (altered or damaged)")
     return data
 
