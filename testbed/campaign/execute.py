@@ -22,8 +22,20 @@ Robustness of the local pool:
 * workers ignore SIGINT (the main process handles Ctrl-C and shuts the pool down) and exit
   on their own when the main process disappears (SIGKILL), instead of lingering.
 
-On Dask, a task whose worker dies is retried by the scheduler and reported as
-:class:`Crashed` when it has killed ``distributed.scheduler.allowed-failures`` workers.
+On Dask:
+
+* the shared data (the campaign and its calibrations) are scattered once to every worker
+  (``broadcast``); a worker that joins later fetches them from a peer with its first task;
+* a task whose worker dies is retried by the scheduler and reported as :class:`Crashed`
+  when it has killed ``distributed.scheduler.allowed-failures`` workers;
+* when every worker holding the scattered data is lost (the one worker that was connected
+  when they were sent, say), the scheduler forgets the data and cancels the tasks that need
+  them (``FutureCancelledError ... already forgotten``). The engine then sends the data
+  again, to the workers present, and resubmits those tasks: a lost worker costs at most the
+  runs in flight, and the campaign finishes with all its rows. A task cancelled more than
+  :data:`MAX_RESENDS` times is reported as :class:`Crashed`; a cluster left without workers
+  for the client's timeout ends the campaign with a :class:`~testbed.errors.SimulationError`
+  (the stored runs are kept: run again to resume).
 """
 
 from __future__ import annotations
@@ -44,6 +56,8 @@ from testbed.config.campaign import ExecutorConfig
 
 #: Seconds between checks of a worker that its parent process is still alive.
 PARENT_POLL = 0.5
+#: Times a Dask task may lose its input data (and be resubmitted) before it counts as crashed.
+MAX_RESENDS = 5
 
 
 @dataclass(frozen=True)
@@ -205,33 +219,72 @@ class DaskEngine:
             f"dask cluster at {info.get('address', scheduler)}, {self.workers} worker thread(s)"
         )
 
+    def _send(self, shared: tuple[Any, ...]) -> list[Any]:
+        """Scatter each shared object to every connected worker (waits for one to connect)."""
+        from testbed.errors import SimulationError
+
+        try:
+            return [self.client.scatter(s, broadcast=True, hash=False) for s in shared]
+        except TimeoutError as exc:
+            raise SimulationError(
+                f"the dask cluster has no worker to send the campaign to ({exc}); "
+                "the stored runs are kept: run the campaign again to resume"
+            ) from None
+
     def imap(
         self, fn: Callable[..., Any], shared: tuple[Any, ...], tasks: Sequence[tuple[Any, ...]]
     ) -> Iterator[tuple[int, Any]]:
+        from concurrent.futures import CancelledError
+
         from distributed import as_completed
         from distributed.scheduler import KilledWorker
 
         if not tasks:
             return
-        scattered = [self.client.scatter(s, broadcast=True, hash=False) for s in shared]
-        futures = [self.client.submit(fn, *scattered, *t, pure=False) for t in tasks]
-        index = {f.key: i for i, f in enumerate(futures)}
+        sent = self._send(shared)
+        generation = 0  # how many times the shared data were (re)sent
+        index: dict[str, tuple[int, int]] = {}  # future key -> (task, generation of its data)
+        resends = [0] * len(tasks)
+        submitted: list[Any] = []
+        old_sends: list[Any] = []
+
+        def submit(i: int) -> Any:
+            f = self.client.submit(fn, *sent, *tasks[i], pure=False)
+            index[f.key] = (i, generation)
+            submitted.append(f)
+            return f
+
+        queue = as_completed([submit(i) for i in range(len(tasks))])
         try:
-            for f in as_completed(futures):
-                i = index[f.key]
-                if f.status == "error":
-                    exc = f.exception()
-                    if isinstance(exc, KilledWorker):
-                        yield i, Crashed(f"dask worker died while running this task ({exc})")
+            for f in queue:
+                i, gen = index.pop(f.key)
+                try:
+                    if f.status == "error":
+                        exc = f.exception()
+                        if isinstance(exc, KilledWorker):
+                            yield i, Crashed(f"dask worker died while running this task ({exc})")
+                            continue
+                        raise exc
+                    result = f.result()
+                except CancelledError:  # its input data were lost with their last worker
+                    resends[i] += 1
+                    if resends[i] > MAX_RESENDS:
+                        yield i, Crashed(f"dask lost this task's input data {resends[i]} times")
                         continue
-                    raise exc
-                yield i, f.result()
+                    if gen == generation:  # the first loss of this generation: send them again
+                        old_sends.append(sent)
+                        sent = self._send(shared)
+                        generation += 1
+                    queue.add(submit(i))
+                    continue
+                yield i, result
                 f.release()
         finally:
-            left = [f for f in futures if not f.done()]
+            left = [f for f in submitted if not f.done()]
             if left:
                 self.client.cancel(left)
-            self.client.cancel(scattered)
+            for s in (*old_sends, sent):
+                self.client.cancel(s)
 
     def close(self) -> None:
         if self._own_client:
