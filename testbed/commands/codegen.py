@@ -17,7 +17,8 @@ from pathlib import Path
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    from fdi.numeric.pyback import INTEGRATORS
+    # the same names as fdi.numeric.pyback.INTEGRATORS (tested), without importing fdi.numeric
+    from testbed.config.scenario import INTEGRATORS
 
     p = sub.add_parser(
         "codegen",

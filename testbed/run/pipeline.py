@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from fdi.model import StructuralModel
 from testbed.config import Scenario
 from testbed.config.binding import binding_digest
 from testbed.truth import FlightLog
@@ -237,8 +238,11 @@ def run_scenario(
     seed: int | None = None,
     results: Path = Path("results"),
     progress: Progress | None = None,
+    model: StructuralModel | None = None,
 ) -> RunResult:
     """Calibrate (or reuse the cached calibration), fly the scenario and score it.
+
+    ``model`` is the scenario's model when the caller has already loaded it.
 
     A flight that diverges gives a result with ``failure`` set (no scores); when fewer than
     half of the calibration flights complete, :class:`~testbed.errors.SimulationError`.
@@ -248,7 +252,7 @@ def run_scenario(
         scenario = scenario.with_seed(seed)
     policy = scenario.fdi.thresholds
     streams = seed_streams(scenario.seed, policy.calibration_flights)
-    fdi = build_fdi(scenario, seed=streams["parameters"])
+    fdi = build_fdi(scenario, seed=streams["parameters"], model=model)
     t1 = time.perf_counter()
     if progress:
         progress(
