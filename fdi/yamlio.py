@@ -71,13 +71,17 @@ _Loader.add_implicit_resolver(
 
 
 def format_path(path: KeyPath) -> str:
-    """Render a key path as ``a.b[2].c``."""
+    """Render a key path as ``a.b[2].c`` (a key that is empty, not printable or padded with
+    spaces is quoted, ``a.'x\\ny'``, so a message stays on one line)."""
     out = ""
     for part in path:
         if isinstance(part, int):
             out += f"[{part}]"
         else:
-            out += f".{part}" if out else str(part)
+            text = str(part)
+            if not text or not text.isprintable() or text != text.strip():
+                text = repr(text)
+            out += f".{text}" if out else text
     return out or "<top level>"
 
 
