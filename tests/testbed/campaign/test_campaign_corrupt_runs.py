@@ -39,7 +39,7 @@ dispersions:
 
 def _campaign(folder: Path, out: Path, capsys: pytest.CaptureFixture[str]) -> tuple[int, str]:
     code = main(
-        ["campaign", str(folder / "c.yaml"), "--out", str(out), "--workers", "2", "--quiet", "--no-report"]
+        ["campaign", str(folder / "c.yaml"), "--out", str(out), "--workers", "1", "--quiet", "--no-report"]
     )
     return code, capsys.readouterr().err
 
@@ -60,7 +60,7 @@ def reference(tmp_path_factory: pytest.TempPathFactory) -> Path:
             "--out",
             str(folder / "ref"),
             "--workers",
-            "2",
+            "1",
             "--quiet",
             "--no-report",
         ]

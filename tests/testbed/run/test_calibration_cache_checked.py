@@ -99,7 +99,6 @@ def _drop_a_field(p: Path) -> None:
 
 DAMAGE = {
     "truncated": _truncate,
-    "empty_object": lambda p: p.write_text("{}"),
     "a_list": lambda p: p.write_text("[1, 2]"),
     "binary": lambda p: p.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe\x00"),
     "altered_number": _alter_a_number,
@@ -136,6 +135,7 @@ def test_unusable_entries_are_told_apart(results: Path) -> None:
     assert cached_calibration(entry.with_name("missing.json"), key, names) is None
     cases = {
         "is not valid JSON": _truncate,
+        "has no checksum": lambda p: p.write_text("{}"),
         "holds a JSON list": DAMAGE["a_list"],
         "is not UTF-8": DAMAGE["binary"],
         "fails its checksum": _alter_a_number,

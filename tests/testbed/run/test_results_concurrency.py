@@ -27,7 +27,7 @@ flight: {duration: 25.0}
 faults:
   - {kind: propeller_damage, target: propeller, start: 20.0, magnitude: 0.5}
 fdi:
-  thresholds: {calibration_flights: 4}
+  thresholds: {calibration_flights: 2}
 """
 
 #: ``testbed run`` with the run-id clock pinned and a two-process barrier before the first
