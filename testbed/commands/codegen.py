@@ -16,9 +16,12 @@ import argparse
 from pathlib import Path
 
 
-def register(sub: argparse._SubParsersAction) -> None:
-    from fdi.numeric.pyback import INTEGRATORS
+# fdi.numeric.pyback.INTEGRATORS, spelled out so that building the parser imports no sympy
+# (tests/testbed/test_cli_imports.py checks that the two agree)
+INTEGRATORS: tuple[str, ...] = ("rk4", "euler", "trapezoidal", "backward-euler")
 
+
+def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "codegen",
         help="export a residual bank as standalone C (streaming step function, libm only)",
