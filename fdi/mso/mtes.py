@@ -405,7 +405,7 @@ class CircuitSearch:
         ff = free_mask & fault_all
         # components of M': merge the free fault rows whose fundamental circuits meet
         groups: list[int] = []
-        for q in {reach[b] & ff for b in _bits(fp)}:
+        for q in dict.fromkeys(reach[b] & ff for b in _bits(fp)):
             merged = q
             rest = []
             for g in groups:
@@ -423,7 +423,7 @@ class CircuitSearch:
             return None
         if len(groups) > 1 or ff & ~groups[0]:
             parts = []
-            for g in groups:
+            for g in sorted(groups, key=lambda g: g & -g):  # canonical order: by lowest free row
                 sel = free_n | g
                 pk = 0
                 for r in rows:

@@ -108,3 +108,45 @@ def random_dynamic_model(
     for x in states:
         out.append(Equation(f"d_{x}", (x, f"d{x}"), derivative_of=(x, f"d{x}"), group="differentiation"))
     return StructuralModel(tuple(out), name=f"dyn{n_equations}x{n_unknowns}_s{seed}")
+
+
+def sensor_model(
+    n_unknowns: int = 40,
+    n_sensors: int = 8,
+    n_faults: int = 10,
+    n_extra: int = 3,
+    *,
+    density: float = 0.0475,
+    seed: int = 0,
+) -> StructuralModel:
+    """A random plant with sensors: a dense lattice of MSO sets at a modest redundancy.
+
+    Process equation ``p_i`` contains ``x_i`` and each other unknown with probability
+    ``density``; ``n_extra`` extra relations draw their unknowns the same way (at least one);
+    ``n_sensors`` sensors measure distinct random unknowns; ``n_faults`` random equations are
+    fault-susceptible. The redundancy is ``n_sensors + n_extra``. With the defaults, seed 511
+    has 739,194 MSO sets (the Fault Diagnosis Toolbox agrees; ``tests/benchmarks/bench_mso.py``).
+
+    Parameters
+    ----------
+    n_unknowns, n_sensors, n_faults, n_extra : int
+    density : float
+        Probability of each extra unknown in an equation.
+    seed : int
+    """
+    rng = np.random.default_rng(seed)
+    xs = [f"x{j + 1}" for j in range(n_unknowns)]
+    rows: list[set[int]] = []
+    for i in range(n_unknowns):
+        rows.append({i, *np.nonzero(rng.random(n_unknowns) < density)[0].tolist()})
+    for _ in range(n_extra):
+        cols = set(np.nonzero(rng.random(n_unknowns) < density)[0].tolist())
+        rows.append(cols or {int(rng.integers(n_unknowns))})
+    for j in rng.choice(n_unknowns, size=n_sensors, replace=False):
+        rows.append({int(j)})
+    faulty = set(rng.choice(len(rows), size=min(n_faults, len(rows)), replace=False).tolist())
+    eqs = [
+        Equation(f"e{i + 1}", tuple(xs[j] for j in sorted(r)), faults=(f"f{i + 1}",) if i in faulty else ())
+        for i, r in enumerate(rows)
+    ]
+    return StructuralModel(tuple(eqs), name=f"sensor{n_unknowns}_{n_sensors}s_{n_extra}x_s{seed}")
