@@ -16,6 +16,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <math.h>
 
 typedef uint64_t u64;
 
@@ -806,15 +807,20 @@ static Frame *enum_frame(Enum *E, int d) {
 }
 
 /* A new enumeration below the node (p, r2c, c2r) with nothing forced; NULL p: the root. */
-Enum *en_new(Search *S, const u64 *p, const int *r2c, const int *c2r) {
+static Enum *en_new_req(Search *S, const u64 *p, const int *r2c, const int *c2r, const u64 *req) {
     Enum *E = (Enum *)xcalloc(1, sizeof(Enum));
     E->S = S;
     Frame *F = enum_frame(E, 0);
     bs_copy(F->p, p ? p : S->all, S->W);
-    bs_zero(F->req, S->W);
+    if (req) bs_copy(F->req, req, S->W);
+    else bs_zero(F->req, S->W);
     memcpy(F->r2c, r2c ? r2c : S->root_r2c, sizeof(int) * (size_t)S->n);
     memcpy(F->c2r, c2r ? c2r : S->root_c2r, sizeof(int) * (size_t)S->ncols);
     return E;
+}
+
+Enum *en_new(Search *S, const u64 *p, const int *r2c, const int *c2r) {
+    return en_new_req(S, p, r2c, c2r, NULL);
 }
 
 void en_free(Enum *E) {
@@ -967,6 +973,7 @@ typedef struct {
     Path path;
     long long nodes;
     int exact_below;  /* enumerate a node exactly when its nullity in M' is at most this */
+    double beta;
     Enum *sub;
 } Walker;
 
@@ -1019,8 +1026,30 @@ static double walk_node(Walker *K, int d, u64 *rng) {
         for (int w = 0; w < W; w++) ff[w] = F->A.free_mask[w] & S->fault[w];
         if (bs_popcount(ff, W) <= K->exact_below) return exact_below(K, F);
     }
-    int j = uniform_int(rng, k);
-    path_push(&K->path, W, (double)k, F->A.a, k);
+    int j;
+    double factor;
+    if (K->beta == 0.0) {
+        j = uniform_int(rng, k);
+        factor = (double)k;
+    } else {
+        /* importance sampling: q_j proportional to exp(-beta |c_j|), |c_j| in super rows */
+        double q[k], tot = 0.0;
+        for (int i = 0; i < k; i++) {
+            q[i] = exp(-K->beta * (double)bs_popcount(F->A.b + (size_t)i * W, W));
+            tot += q[i];
+        }
+        double u = (double)(splitmix(rng) >> 11) * 0x1.0p-53 * tot, acc = 0.0;
+        j = k - 1;
+        for (int i = 0; i < k; i++) {
+            acc += q[i];
+            if (u < acc) {
+                j = i;
+                break;
+            }
+        }
+        factor = tot / q[j];
+    }
+    path_push(&K->path, W, factor, F->A.a, k);
     Frame *C = walker_frame(K, d + 1);
     F = K->frames[d];
     bs_zero(C->forced, W);
@@ -1131,12 +1160,14 @@ int st_build(Search *S, int depth, int exact, long long max_strata) {
 double st_fixed(const Search *S) { return S->fixed; }
 long long st_build_nodes(const Search *S) { return S->nodes; }
 
-/* Public: `count` walks below stratum s; values into out; rng state updated; returns nodes. */
-long long st_walks(Search *S, int s, int count, int exact, u64 *rng, double *out) {
+/* Public: `count` walks below stratum s, choosing class j with probability proportional to
+ * exp(-beta |c_j|) (beta = 0: uniformly); values into out; rng state updated; returns nodes. */
+long long st_walks(Search *S, int s, int count, int exact, double beta, u64 *rng, double *out) {
     Stratum *t = &S->strata[s];
     const int W = WORDS(S);
     Walker K;
     walker_init(&K, S, exact);
+    K.beta = beta;
     int off = 0;
     for (int l = 0; l < t->plen; l++) {
         path_push(&K.path, W, t->factor[l], t->masks + off, t->nk[l]);

@@ -215,7 +215,9 @@ class PythonWalker:
             return [(pk, r2c, c2r, 0) for pk in parts], []
         return None, fclasses
 
-    def walks(self, stratum: int, count: int, exact_below: int, rng: ctypes.c_uint64) -> tuple[np.ndarray, int]:
+    def walks(
+        self, stratum: int, count: int, exact_below: int, beta: float, rng: ctypes.c_uint64
+    ) -> tuple[np.ndarray, int]:
         start, prefix = self.strata[stratum]
         self.nodes = 0
         state = rng.value
@@ -232,10 +234,27 @@ class PythonWalker:
                 return self._weight(path, classes[0][0])
             if exact_below > 0 and self._nullity(node) <= exact_below:
                 return self._exact(node, path)
-            state, x = splitmix64(state)
-            j = (x * k) >> 64
+            if beta == 0.0:
+                state, x = splitmix64(state)
+                j = (x * k) >> 64
+                factor = float(k)
+            else:
+                q = [math.exp(-beta * m.bit_count()) for _, m in classes]
+                tot = 0.0
+                for qi in q:
+                    tot += qi
+                state, x = splitmix64(state)
+                u = float(x >> 11) * 2.0**-53 * tot
+                acc = 0.0
+                j = k - 1
+                for i, qi in enumerate(q):
+                    acc += qi
+                    if u < acc:
+                        j = i
+                        break
+                factor = tot / q[j]
             child = self.search.remove(node, classes[j][1])
-            return walk(child, [*path, (float(k), tuple(fm for fm, _ in classes))])
+            return walk(child, [*path, (factor, tuple(fm for fm, _ in classes))])
 
         out = np.array([walk(start, prefix) for _ in range(count)], dtype=np.float64)
         rng.value = state
@@ -262,6 +281,7 @@ def estimate_circuit_count(
     max_nodes: int = 20_000_000,
     depth: int = 1,
     exact_below: int = 2,
+    beta: float = 0.3,
     pilot: int = 8,
     min_walks: int = 400,
     max_strata: int = 4096,
@@ -282,6 +302,10 @@ def estimate_circuit_count(
     depth, exact_below, pilot, min_walks, max_strata : int
         Strata depth, nullity of the sub-lattices counted exactly, pilot walks per stratum,
         minimum walks in all, and a cap on the number of strata (see the module docstring).
+    beta : float
+        Importance sampling of the walk: class ``c_j`` is removed with probability
+        proportional to ``exp(-beta |c_j|)`` (``|c_j|`` in lumped rows), since removing a
+        small class keeps more circuits; 0 is the uniform walk.
     core : {"auto", "native", "python"}
         The compiled core (default when it is available) or the Python reference.
     """
@@ -298,7 +322,7 @@ def estimate_circuit_count(
         nonlocal nodes
         if k <= 0:
             return
-        v, used = w.walks(s, int(k), exact_below, rngs[s])
+        v, used = w.walks(s, int(k), exact_below, beta, rngs[s])
         nodes += used
         values[s] = np.concatenate([values[s], v])
         counts[s] += k

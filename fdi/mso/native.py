@@ -101,7 +101,15 @@ def _declare(lib: ctypes.CDLL) -> None:
     lib.st_build_nodes.restype = ll
     lib.st_build_nodes.argtypes = [vp]
     lib.st_walks.restype = ll
-    lib.st_walks.argtypes = [vp, ctypes.c_int, ctypes.c_int, ctypes.c_int, _u64p, ctypes.POINTER(ctypes.c_double)]
+    lib.st_walks.argtypes = [
+        vp,
+        ctypes.c_int,
+        ctypes.c_int,
+        ctypes.c_int,
+        ctypes.c_double,
+        _u64p,
+        ctypes.POINTER(ctypes.c_double),
+    ]
 
 
 def library(words: int = 1) -> ctypes.CDLL | None:
@@ -215,7 +223,9 @@ class NativeSearch:
         k = self.lib.st_build(self._handle, depth, exact_below, max_strata)
         return int(k), float(self.lib.st_fixed(self._handle)), int(self.lib.st_build_nodes(self._handle))
 
-    def walks(self, stratum: int, count: int, exact_below: int, rng: ctypes.c_uint64) -> tuple[np.ndarray, int]:
+    def walks(
+        self, stratum: int, count: int, exact_below: int, beta: float, rng: ctypes.c_uint64
+    ) -> tuple[np.ndarray, int]:
         """``count`` walk values below ``stratum`` (rng state updated in place) and the nodes used."""
         out = np.zeros(max(1, count), dtype=np.float64)
         nodes = self.lib.st_walks(
@@ -223,6 +233,7 @@ class NativeSearch:
             stratum,
             count,
             exact_below,
+            float(beta),
             ctypes.byref(rng),
             out.ctypes.data_as(ctypes.POINTER(ctypes.c_double)),
         )
