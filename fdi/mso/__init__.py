@@ -9,7 +9,12 @@
   (chosen automatically when ``max_size`` or ``limit`` is given) solves an ILP per MSO and
   yields them smallest first, for models whose MSO family cannot be enumerated.
 * :func:`mtes_sets` streams the minimal test equation supports.
-* :func:`count_msos` gives an exact count within a time budget, or a labelled estimate.
+* :func:`count_msos` and :func:`count_mtes` count exactly within a budget of search nodes,
+  else estimate to a stated relative precision (:mod:`fdi.mso.estimate`), by one rule.
+
+The decomposed search runs on the compiled core (:mod:`fdi.mso.native`) when a C compiler is
+available, and on the Python reference search otherwise (same sets, same order, slower);
+``core="python"`` forces the reference.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ from __future__ import annotations
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
+from itertools import chain
 from typing import Any, Literal
 
 from tqdm import tqdm
@@ -25,12 +31,25 @@ from ..errors import AnalysisError
 from ..model.structural import StructuralModel
 from .closure import closure_msos
 from .engine import PSOEngine
-from .estimate import MSOCountEstimate, estimate_circuit_count
+from .estimate import CountEstimate, MSOCountEstimate, estimate_circuit_count
 from .krysander import krysander_msos
-from .mtes import CircuitSearch, mtes_search
+from .mtes import CircuitSearch
 from .smallest import ILPSolution, SmallestMSOSearch
 
 Method = Literal["auto", "decomposed", "closure", "krysander", "smallest"]
+Core = Literal["auto", "native", "python"]
+
+DEFAULT_METHOD = "decomposed"
+"""What ``method="auto"`` means when neither ``max_size`` nor ``limit`` is given."""
+
+EXACT_NODES = 2_000_000
+"""Default budget of the exact counts, in search nodes (about 1-2 million circuits)."""
+
+ESTIMATE_NODES = 1_500_000
+"""Default budget of the count estimates, in search nodes."""
+
+PRECISION = 0.05
+"""Default relative half-width of the 95% interval of a count estimate."""
 
 
 def _progress(enabled: bool, desc: str) -> Any:
@@ -41,6 +60,41 @@ def _fault_rows(model: StructuralModel) -> frozenset[int]:
     return frozenset(i for i, e in enumerate(model.equations) if e.faults)
 
 
+def _native(search: CircuitSearch, core: Core):
+    """The compiled search over ``search``, or None for the Python reference."""
+    if core == "python":
+        return None
+    from . import native
+
+    if native.available():
+        return native.NativeSearch(search)
+    if core == "native":
+        raise AnalysisError(native.status())
+    return None
+
+
+def core_status(core: Core = "auto") -> str:
+    """Which search core ``core`` selects, as one line for reports."""
+    if core == "python":
+        return "Python reference search (requested)"
+    from . import native
+
+    return native.status()
+
+
+def _circuit_rows(search: CircuitSearch, core: Core) -> Iterator[frozenset[int]]:
+    """Model rows of every circuit of ``search``, in the search order."""
+    ns = _native(search, core)
+    if ns is None:
+        for p in search.circuits():
+            yield search.rows_of(p)
+        return
+    members = search.structure.members
+    for batch in ns.row_sets():
+        for t in batch:
+            yield frozenset(chain.from_iterable(members[k] for k in t))
+
+
 def mso_sets(
     model: StructuralModel,
     *,
@@ -49,6 +103,7 @@ def mso_sets(
     max_size: int | None = None,
     limit: int | None = None,
     progress: bool = False,
+    core: Core = "auto",
 ) -> Iterator[frozenset[str]]:
     """Stream the MSO sets of ``model`` as frozensets of equation names.
 
@@ -57,7 +112,7 @@ def mso_sets(
     model : StructuralModel
     method : {"auto", "decomposed", "closure", "krysander", "smallest"}
         See the module docstring. "auto" is "smallest" when ``max_size`` or ``limit`` is set,
-        else "decomposed".
+        else "decomposed" (:data:`DEFAULT_METHOD`).
     faulty_only : bool
         Keep only MSOs with at least one fault-susceptible equation (paper, Sec. II-C).
     max_size : int, optional
@@ -66,6 +121,9 @@ def mso_sets(
         Stop after this many MSOs.
     progress : bool
         Show a progress bar when the enumeration takes more than two seconds.
+    core : {"auto", "native", "python"}
+        For the decomposed search: the compiled core when available (default), or the Python
+        reference.
 
     Examples
     --------
@@ -75,7 +133,7 @@ def mso_sets(
     [['e1', 'e2'], ['e1', 'e3'], ['e2', 'e3']]
     """
     if method == "auto":
-        method = "smallest" if (max_size is not None or limit is not None) else "decomposed"
+        method = "smallest" if (max_size is not None or limit is not None) else DEFAULT_METHOD
     if method not in ("decomposed", "closure", "krysander", "smallest"):
         raise AnalysisError(f"unknown MSO method '{method}'")
     names = model.equation_names
@@ -98,7 +156,7 @@ def mso_sets(
         gen: Iterator[frozenset[int]]
         if method == "decomposed":
             circuits = CircuitSearch(model.eq_vars, plus, frozenset(range(model.n_equations)))
-            gen = (circuits.rows_of(p) for p in circuits.circuits())
+            gen = _circuit_rows(circuits, core)
         elif method == "closure":
             gen = closure_msos(engine, plus)
         else:
@@ -117,7 +175,17 @@ def mso_sets(
         bar.close()
 
 
-def mtes_sets(model: StructuralModel, *, progress: bool = False) -> Iterator[frozenset[str]]:
+def _mtes_search(model: StructuralModel) -> CircuitSearch | None:
+    plus, _ = PSOEngine(model).plus(range(model.n_equations))
+    faults = _fault_rows(model)
+    if not plus or not (plus & faults):
+        return None
+    return CircuitSearch(model.eq_vars, plus, faults)
+
+
+def mtes_sets(
+    model: StructuralModel, *, progress: bool = False, core: Core = "auto"
+) -> Iterator[frozenset[str]]:
     """Stream the MTES sets (Krysander, Aslund & Frisk, DX-10 2010) as frozensets of names.
 
     The sets are those of the DX-10 algorithm (and of the Fault Diagnosis Toolbox's
@@ -132,12 +200,13 @@ def mtes_sets(model: StructuralModel, *, progress: bool = False) -> Iterator[fro
     >>> [sorted(s) for s in mtes_sets(m)]
     [['e1', 'e2', 'e3']]
     """
-    engine = PSOEngine(model)
-    plus, _ = engine.plus(range(model.n_equations))
+    search = _mtes_search(model)
+    if search is None:
+        return
     names = model.equation_names
     bar = _progress(progress, "MTES sets")
     try:
-        for s in mtes_search(model.eq_vars, plus, _fault_rows(model)):
+        for s in _circuit_rows(search, core):
             bar.update(1)
             yield frozenset(names[i] for i in s)
     finally:
@@ -145,119 +214,227 @@ def mtes_sets(model: StructuralModel, *, progress: bool = False) -> Iterator[fro
 
 
 @dataclass(frozen=True)
-class MSOCount:
-    """The MSO count: exact, or a lower bound plus a labelled randomised estimate.
+class CircuitCount:
+    """An MSO or MTES count: exact, or a lower bound plus a labelled estimate.
 
     Attributes
     ----------
+    kind : {"mso", "mtes"}
     exact : bool
     count : int or None
-        The exact count, when enumeration finished within its budget.
+        The exact count, when the search finished within its node budget.
     lower_bound : int
-        MSOs actually enumerated before the budget ran out (a rigorous lower bound).
-    estimate : MSOCountEstimate or None
-        Knuth's random-walk estimate, when enumeration did not finish.
+        Sets actually enumerated (a rigorous lower bound).
+    estimate : CountEstimate or None
+        The randomised estimate, when the exact search did not finish.
+    nodes : int
+        Search nodes used, exact attempt and estimate together.
+    core : str
+        Which search core was used.
     seconds : float
     """
 
+    kind: str
     exact: bool
     count: int | None
     lower_bound: int
-    estimate: MSOCountEstimate | None
+    estimate: CountEstimate | None
+    nodes: int
+    core: str
     seconds: float
 
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form: ``mso_count``, or ``mso_count_estimate`` + ``mso_count_ci``."""
+    @property
+    def value(self) -> float:
+        """The count, or the estimate (never below the lower bound)."""
         if self.exact:
-            return {
-                "mso_count": self.count,
-                "mso_count_exact": True,
-                "mso_count_seconds": round(self.seconds, 3),
-            }
+            return float(self.count or 0)
+        return max(self.estimate.estimate if self.estimate else 0.0, float(self.lower_bound))
+
+    @property
+    def interval(self) -> tuple[float, float]:
+        """The 95% interval (a point for an exact count), never below the lower bound."""
+        if self.exact or self.estimate is None:
+            v = self.value
+            return (v, v)
+        lb = float(self.lower_bound)
+        return (max(self.estimate.ci[0], lb), max(self.estimate.ci[1], lb))
+
+    def describe(self) -> str:
+        """One line for reports."""
+        label = "MSO" if self.kind == "mso" else "MTES"
+        if self.exact:
+            return f"{label} sets: {self.count} (exact, {self.seconds:.2f} s)"
+        e = self.estimate
+        if e is None or not e.reliable:
+            return f"{label} sets: at least {self.lower_bound} (search stopped at its node budget)"
+        lo, hi = self.interval
+        note = "" if e.met else f"; precision {e.precision:.0%} not reached within the node budget"
+        return (
+            f"{label} sets: ~{self.value:.3g} (ESTIMATE, 95% CI {lo:.3g}..{hi:.3g}, "
+            f"+-{e.relative_half_width:.1%}; {e.walks} lattice walks, seed {e.seed}{note})"
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form with keys prefixed by ``mso_count`` or ``mtes_count``."""
+        k = f"{self.kind}_count"
         out: dict[str, Any] = {
-            "mso_count": None,
-            "mso_count_exact": False,
-            "mso_count_lower_bound": self.lower_bound,
-            "mso_count_seconds": round(self.seconds, 3),
+            k: self.count if self.exact else None,
+            f"{k}_exact": self.exact,
+            f"{k}_lower_bound": self.lower_bound,
+            f"{k}_nodes": self.nodes,
+            f"{k}_seconds": round(self.seconds, 3),
         }
+        if self.exact:
+            return out
         e = self.estimate
         if e is not None and e.reliable:
-            out["mso_count_estimate"] = max(e.estimate, float(self.lower_bound))
-            out["mso_count_ci"] = [
-                max(e.ci[0], float(self.lower_bound)),
-                max(e.ci[1], float(self.lower_bound)),
-            ]
-            out["mso_count_method"] = (
-                f"ESTIMATE: {e.probes} random walks on the PSO lattice (no dead ends, exact "
-                f"multiplicity weights), seed {e.seed}, 95% normal interval, relative half-width "
-                f"{e.relative_half_width:.0%}"
+            lo, hi = self.interval
+            out[f"{k}_estimate"] = self.value
+            out[f"{k}_ci"] = [lo, hi]
+            out[f"{k}_relative_half_width"] = e.relative_half_width
+            out[f"{k}_precision_met"] = e.met
+            out[f"{k}_method"] = (
+                f"ESTIMATE: {e.walks} importance-sampled lattice walks in {e.strata} strata "
+                f"(exact sub-lattices counted exactly), seed {e.seed}, 95% normal interval, "
+                f"relative half-width {e.relative_half_width:.1%} (requested {e.precision:.0%})"
             )
         else:
-            out["mso_count_estimate"] = None
-            out["mso_count_ci"] = None
-            hits = 0 if e is None else e.hits
-            out["mso_count_method"] = (
-                f"no reliable estimate ({hits} random walks reached an MSO); lower bound only"
-            )
+            out[f"{k}_estimate"] = None
+            out[f"{k}_ci"] = None
+            out[f"{k}_method"] = "no reliable estimate within the node budget; lower bound only"
         return out
+
+
+MSOCount = CircuitCount
+
+
+class _Budget(Exception):
+    pass
+
+
+def _python_count(search: CircuitSearch, max_nodes: int) -> tuple[int, bool, int]:
+    """``(circuits, finished, nodes)`` of the reference search within ``max_nodes`` nodes."""
+    used = 0
+
+    def tick() -> None:
+        nonlocal used
+        if used >= max_nodes:
+            raise _Budget
+        used += 1
+
+    found = 0
+    try:
+        for _ in search.circuits(tick=tick):
+            found += 1
+    except _Budget:
+        return found, False, used
+    return found, True, used
+
+
+def _count(
+    search: CircuitSearch | None,
+    kind: str,
+    *,
+    exact_nodes: int,
+    estimate_nodes: int,
+    precision: float,
+    seed: int,
+    core: Core,
+) -> CircuitCount:
+    """The counting rule of :func:`count_msos` and :func:`count_mtes`."""
+    t0 = time.perf_counter()
+    status = core_status(core)
+    if search is None:
+        return CircuitCount(kind, True, 0, 0, None, 0, status, time.perf_counter() - t0)
+    ns = _native(search, core)
+    # a pilot of 64 walks skips an exact search that cannot finish (it needs at least one
+    # node per circuit); walk means are skewed low on heavy tails, so this errs towards trying
+    pilot = estimate_circuit_count(search, seed=seed, precision=1.0, max_nodes=0, min_walks=64, core=core)
+    nodes = pilot.nodes
+    found = 0
+    if pilot.estimate <= 10 * exact_nodes:
+        if ns is not None:
+            found, finished, used = ns.count(exact_nodes)
+        else:
+            found, finished, used = _python_count(search, exact_nodes)
+        nodes += used
+        if finished:
+            return CircuitCount(kind, True, found, found, None, nodes, status, time.perf_counter() - t0)
+    est = estimate_circuit_count(search, seed=seed, precision=precision, max_nodes=estimate_nodes, core=core)
+    nodes += est.nodes
+    return CircuitCount(kind, False, None, found, est, nodes, status, time.perf_counter() - t0)
 
 
 def count_msos(
     model: StructuralModel,
     *,
-    time_budget: float = 10.0,
-    cap: int = 1_000_000,
-    estimate_probes: int = 400,
-    estimate_budget: float = 30.0,
+    exact_nodes: int = EXACT_NODES,
+    estimate_nodes: int = ESTIMATE_NODES,
+    precision: float = PRECISION,
     seed: int = 0,
-) -> MSOCount:
-    """Count MSOs exactly if enumeration finishes within ``time_budget`` seconds and ``cap``
-    sets; otherwise return the enumerated lower bound and a randomised estimate.
+    core: Core = "auto",
+) -> CircuitCount:
+    """Count the MSO sets: exactly if the decomposed search finishes within ``exact_nodes``
+    search nodes, else a lower bound and an estimate to ``precision`` (relative half-width of
+    its 95% interval) within ``estimate_nodes`` nodes.
 
-    The exact count is the decomposed lattice search of :mod:`fdi.mso.mtes`; the estimate is
-    the unbiased lattice walk of :mod:`fdi.mso.estimate`, ``estimate_probes`` walks or
-    ``estimate_budget`` seconds, whichever comes first.
+    Budgets are node counts, not seconds, so the answer depends on the seed only, never on the
+    machine. A pilot of 64 walks skips the exact search when even the lower end of its
+    interval exceeds ``exact_nodes`` (the search needs at least one node per MSO). The
+    estimator is :func:`fdi.mso.estimate.estimate_circuit_count`.
+
+    Examples
+    --------
+    >>> from fdi.testing.synthetic import chain_model
+    >>> count_msos(chain_model(40, 5)).count
+    15
     """
-    engine = PSOEngine(model)
-    t0 = time.perf_counter()
-    plus, _ = engine.plus(range(model.n_equations))
-    if not plus:
-        return MSOCount(True, 0, 0, None, time.perf_counter() - t0)
-    search = CircuitSearch(model.eq_vars, plus, frozenset(range(model.n_equations)))
-    found = 0
-    nodes = 0
+    plus, _ = PSOEngine(model).plus(range(model.n_equations))
+    search = CircuitSearch(model.eq_vars, plus, frozenset(range(model.n_equations))) if plus else None
+    return _count(
+        search,
+        "mso",
+        exact_nodes=exact_nodes,
+        estimate_nodes=estimate_nodes,
+        precision=precision,
+        seed=seed,
+        core=core,
+    )
 
-    class _OutOfBudget(Exception):
-        pass
 
-    def tick() -> None:
-        nonlocal nodes
-        nodes += 1
-        if nodes % 64 == 0 and time.perf_counter() - t0 > time_budget:
-            raise _OutOfBudget
-
-    finished = True
-    try:
-        for _ in search.circuits(tick=tick):
-            found += 1
-            if found > cap:
-                finished = False
-                break
-    except _OutOfBudget:
-        finished = False
-    if finished:
-        return MSOCount(True, found, found, None, time.perf_counter() - t0)
-    est = estimate_circuit_count(search, seed=seed, probes=estimate_probes, time_budget=estimate_budget)
-    return MSOCount(False, None, found, est, time.perf_counter() - t0)
+def count_mtes(
+    model: StructuralModel,
+    *,
+    exact_nodes: int = EXACT_NODES,
+    estimate_nodes: int = ESTIMATE_NODES,
+    precision: float = PRECISION,
+    seed: int = 0,
+    core: Core = "auto",
+) -> CircuitCount:
+    """Count the MTES sets by the rule of :func:`count_msos` (the circuits of ``M / N``)."""
+    return _count(
+        _mtes_search(model),
+        "mtes",
+        exact_nodes=exact_nodes,
+        estimate_nodes=estimate_nodes,
+        precision=precision,
+        seed=seed,
+        core=core,
+    )
 
 
 __all__ = [
+    "DEFAULT_METHOD",
+    "CircuitCount",
+    "CountEstimate",
     "ILPSolution",
     "MSOCount",
     "MSOCountEstimate",
     "PSOEngine",
     "SmallestMSOSearch",
+    "core_status",
     "count_msos",
+    "count_mtes",
     "mso_sets",
     "mtes_sets",
 ]

@@ -841,19 +841,22 @@ static long long en_run(Enum *E, long long cap, long long max_nodes, Sink sink, 
     Search *S = E->S;
     long long emitted = 0;
     while (!E->done && emitted < cap) {
-        if (max_nodes >= 0 && E->nodes >= max_nodes) break;
         Frame *F;
-        if (!E->started) {
-            E->started = 1;
-            F = E->frames[0];
-            E->depth = 0;
-        } else {
+        if (E->started) {
+            /* done as soon as no node is left, even with the budget spent */
             while (E->depth > 0 && E->frames[E->depth - 1]->next >= E->frames[E->depth - 1]->nchild)
                 E->depth--;
             if (E->depth == 0) {
                 E->done = 1;
                 break;
             }
+        }
+        if (max_nodes >= 0 && E->nodes >= max_nodes) break;
+        if (!E->started) {
+            E->started = 1;
+            F = E->frames[0];
+            E->depth = 0;
+        } else {
             F = enum_frame(E, E->depth);
             next_child(S, E->frames[E->depth - 1], F);
         }

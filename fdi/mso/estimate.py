@@ -312,11 +312,13 @@ def estimate_circuit_count(
     t0 = time.perf_counter()
     w = _walker(search, core)
     n_strata, fixed, nodes = w.build_strata(depth, exact_below, max_strata)
+    build_nodes = nodes
     if n_strata == 0:  # the whole lattice was counted exactly while building the strata
-        return CountEstimate(fixed, (fixed, fixed), 0, 0, fixed, precision, nodes, seed, time.perf_counter() - t0)
+        return CountEstimate(
+            fixed, (fixed, fixed), 0, 0, fixed, precision, nodes, seed, time.perf_counter() - t0
+        )
     rngs = [ctypes.c_uint64(stratum_seed(seed, s)) for s in range(n_strata)]
     values: list[np.ndarray] = [np.zeros(0) for _ in range(n_strata)]
-    counts = np.zeros(n_strata, dtype=np.int64)
 
     def run(s: int, k: int) -> None:
         nonlocal nodes
@@ -325,35 +327,48 @@ def estimate_circuit_count(
         v, used = w.walks(s, int(k), exact_below, beta, rngs[s])
         nodes += used
         values[s] = np.concatenate([values[s], v])
-        counts[s] += k
 
-    def summary() -> tuple[float, float, np.ndarray]:
+    def summary() -> tuple[float, float, np.ndarray, np.ndarray]:
+        counts = np.array([len(v) for v in values])
         means = np.array([v.mean() for v in values])
         var = np.array([v.var(ddof=1) for v in values])
         est = fixed + float(means.sum())
         se = math.sqrt(float((var / counts).sum()))
-        return est, se, np.sqrt(var)
+        return est, se, np.sqrt(var), counts
 
-    per = max(2, pilot, math.ceil(min_walks / n_strata) if n_strata < min_walks else 2)
+    # stage 1 (sizing): pilot, then rounds of Neyman-allocated walks, each as large as all
+    # before it, until the projected precision is met or half the budget is spent
+    per = max(2, pilot, math.ceil(min_walks / n_strata))
     for s in range(n_strata):
         run(s, per)
     while True:
-        est, se, sd = summary()
-        if est > 0 and Z95 * se <= precision * est:
+        est, se, sd, counts = summary()
+        if (est > 0 and Z95 * se <= precision * est) or nodes >= max_nodes // 2:
             break
-        if nodes >= max_nodes:
-            break
-        # next round: as many walks again, shared by Neyman allocation (at least one each
-        # for strata whose spread is still unknown)
-        total = int(counts.sum())
-        weight = sd if sd.sum() > 0 else np.ones(n_strata)
-        share = weight / weight.sum() * total
+        share = (sd if sd.sum() > 0 else np.ones(n_strata)) / max(float(sd.sum()), 1e-300)
+        share = share / share.sum() * int(counts.sum())
         for s in range(n_strata):
             run(s, math.ceil(share[s]))
-            if nodes >= max_nodes:
+            if nodes >= max_nodes // 2:
                 break
-    est, se, _ = summary()
+    # stage 2 (Stein's two-stage procedure): fresh walks, as many as stage 1 projects for the
+    # requested precision (within the budget left), Neyman-allocated; the estimate and its
+    # interval come from these walks alone, so stopping early on a lucky spread biases nothing
+    est, se, sd, counts = summary()
+    n1 = int(counts.sum())
+    need = n1 * (Z95 * se / (precision * est)) ** 2 if est > 0 else float(n1)
+    per_walk = max(1.0, (nodes - build_nodes) / n1)
+    affordable = max(0.0, (max_nodes - nodes) / per_walk)
+    n2 = int(max(min_walks, min(need, affordable)))
+    weight = sd * np.sqrt(per_walk) if sd.sum() > 0 else np.ones(n_strata)
+    alloc = np.maximum(2, np.ceil(weight / weight.sum() * n2)).astype(int)
+    stage1 = values
+    values = [np.zeros(0) for _ in range(n_strata)]
+    for s in range(n_strata):
+        run(s, int(alloc[s]))
+    est, se, _, counts = summary()
     lo, hi = max(fixed, est - Z95 * se), est + Z95 * se
+    del stage1
     return CountEstimate(
         estimate=est,
         ci=(lo, hi),

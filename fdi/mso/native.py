@@ -65,7 +65,9 @@ def _compile(variant: int) -> tuple[ctypes.CDLL | None, str]:
             d.mkdir(parents=True, exist_ok=True)
             with tempfile.TemporaryDirectory(dir=d) as tmp:
                 out = Path(tmp) / "core.so"
-                proc = subprocess.run([cc, *flags, "-o", str(out), str(SOURCE)], capture_output=True, text=True)
+                proc = subprocess.run(
+                    [cc, *flags, "-o", str(out), str(SOURCE)], capture_output=True, text=True
+                )
                 if proc.returncode != 0:
                     err = proc.stderr.strip()[-300:]
                     return None, f"the MSO core did not compile ({err}); the Python reference search is used"
