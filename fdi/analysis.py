@@ -9,7 +9,17 @@ from typing import Any
 from .diagnosability import Causality, Detectability, Isolability, detectability, isolability
 from .model.conditioning import singular_edges
 from .model.structural import StructuralModel
-from .mso import MSOCount, count_msos, mso_sets, mtes_sets
+from .mso import (
+    DEFAULT_METHOD,
+    ESTIMATE_NODES,
+    EXACT_NODES,
+    PRECISION,
+    MSOCount,
+    count_msos,
+    count_mtes,
+    mso_sets,
+    mtes_sets,
+)
 from .structure import DMDecomposition, dulmage_mendelsohn
 
 
@@ -77,7 +87,8 @@ class AnalysisReport:
             "timings_s": {k: round(v, 4) for k, v in self.timings.items()},
         }
         out["singular_edges"] = [e.to_dict() for e in singular_edges(m)]
-        out.update(self.mtes_count)
+        out.update({k: v for k, v in self.mtes_count.items() if k != "mtes_count_line"})
+        out["search_core"] = self.mso.core
         if self.mtes is not None:
             out["mtes"] = [sorted(s) for s in self.mtes]
         if self.msos is not None:
@@ -94,30 +105,14 @@ class AnalysisReport:
             f"redundancy {dm.redundancy}; DM: G- {len(dm.under)} eqs, G0 {len(dm.just)} eqs in {len(dm.blocks)} blocks "
             f"(largest {max((b.size for b in dm.blocks), default=0)}), G+ {len(dm.over)} eqs / {len(dm.over.variables)} unknowns",
         ]
-        if self.mso.exact:
-            lines.append(f"MSO sets: {self.mso.count} (exact, {self.mso.seconds:.2f} s)")
-        else:
-            e = self.mso.estimate
-            if e is not None and e.reliable:
-                lines.append(
-                    f"MSO sets: ~{e.estimate:.3g} (ESTIMATE, 95% CI {e.ci[0]:.3g}..{e.ci[1]:.3g}, "
-                    f"{e.probes} random walks; at least {self.mso.lower_bound} enumerated)"
-                )
-            else:
-                lines.append(f"MSO sets: at least {self.mso.lower_bound} (enumeration stopped at its budget)")
+        lines.append(self.mso.describe())
         mc = self.mtes_count
         if mc.get("mtes_count_exact"):
             lines.append(f"MTES sets: {mc['mtes_count']} (exact, {self.timings.get('mtes', 0.0):.2f} s)")
         elif mc:
-            est = mc.get("mtes_count_estimate")
-            txt = (
-                f"~{est:.3g} (ESTIMATE, 95% CI {mc['mtes_count_ci'][0]:.3g}..{mc['mtes_count_ci'][1]:.3g}); "
-                if est is not None
-                else ""
-            )
-            lines.append(
-                f"MTES sets: {txt}at least {mc['mtes_count_lower_bound']} streamed in {self.timings.get('mtes', 0.0):.0f} s"
-            )
+            lines.append(mc.get("mtes_count_line", "MTES sets: not counted"))
+        if not self.mso.core.startswith("compiled"):
+            lines.append(f"note: {self.mso.core}")
         d = self.detectability
         lines.append(f"detectable faults ({d.causality} causality): {len(d.detectable)} of {len(m.faults)}")
         if d.undetectable:
@@ -146,15 +141,21 @@ def analyze(
     causality: Causality = "mixed",
     with_mtes: bool = True,
     with_msos: bool = False,
-    mso_time_budget: float = 10.0,
-    mtes_time_budget: float | None = None,
+    mso_method: str = DEFAULT_METHOD,
+    exact_nodes: int = EXACT_NODES,
+    estimate_nodes: int = ESTIMATE_NODES,
+    precision: float = PRECISION,
     progress: bool = False,
     seed: int = 0,
+    mtes_cap: int = 5000,
 ) -> AnalysisReport:
     """Run the structural analysis of ``model`` (DM, MSO count, MTES, detectability, isolability).
 
     Detectability and isolability never depend on enumerating MSO sets: they come from the
-    (causal) over-determined parts of the model and of its fault-decoupled submodels.
+    (causal) over-determined parts of the model and of its fault-decoupled submodels. The MSO
+    and MTES counts follow the one rule of :func:`fdi.mso.count_msos` (budgets in search
+    nodes, so the report depends on the seed only); MSO sets are listed, with ``mso_method``,
+    when their count is exact, and MTES sets when there are at most ``mtes_cap``.
     """
     timings: dict[str, float] = {}
     t = time.perf_counter()
@@ -164,58 +165,27 @@ def analyze(
     det = detectability(model, causality=causality)
     iso = isolability(model, causality=causality)
     timings["diagnosability"] = time.perf_counter() - t
-    count = count_msos(model, time_budget=mso_time_budget, seed=seed)
+    budget = {
+        "exact_nodes": exact_nodes,
+        "estimate_nodes": estimate_nodes,
+        "precision": precision,
+        "seed": seed,
+    }
+    count = count_msos(model, **budget)
     timings["mso_count"] = count.seconds
     msos = None
     if with_msos:
         t = time.perf_counter()
-        msos = list(mso_sets(model, method="closure", progress=progress)) if count.exact else None
+        msos = list(mso_sets(model, method=mso_method, progress=progress)) if count.exact else None  # type: ignore[arg-type]
         timings["msos"] = time.perf_counter() - t
     mtes = None
     mtes_count: dict[str, Any] = {}
     if with_mtes:
         t = time.perf_counter()
-        mtes, mtes_count = _mtes_bounded(model, mtes_time_budget, progress=progress, seed=seed)
+        mc = count_mtes(model, **budget)
+        mtes_count = mc.to_dict()
+        mtes_count["mtes_count_line"] = mc.describe()
+        if mc.exact and (mc.count or 0) <= mtes_cap:
+            mtes = list(mtes_sets(model, progress=progress))
         timings["mtes"] = time.perf_counter() - t
     return AnalysisReport(model, dm, det, iso, count, mtes, msos, timings, mtes_count=mtes_count)
-
-
-def _mtes_bounded(
-    model: StructuralModel, budget: float | None, *, progress: bool, seed: int, cap: int = 5000
-) -> tuple[list[frozenset[str]] | None, dict[str, Any]]:
-    """Stream MTES sets within ``budget`` seconds; list them if there are at most ``cap``."""
-    from .mso.engine import PSOEngine
-    from .mso.estimate import estimate_circuit_count
-    from .mso.mtes import CircuitSearch
-
-    budget = 30.0 if budget is None else budget
-    t0 = time.perf_counter()
-    kept: list[frozenset[str]] = []
-    n = 0
-    finished = True
-    for s in mtes_sets(model, progress=progress):
-        n += 1
-        if len(kept) < cap:
-            kept.append(s)
-        if time.perf_counter() - t0 > budget:
-            finished = False
-            break
-    if finished:
-        return (kept if n <= cap else None), {
-            "mtes_count": n,
-            "mtes_count_exact": True,
-            "mtes_count_lower_bound": n,
-        }
-    plus, _ = PSOEngine(model).plus(range(model.n_equations))
-    faults = frozenset(i for i, e in enumerate(model.equations) if e.faults)
-    est = estimate_circuit_count(
-        CircuitSearch(model.eq_vars, plus, faults), seed=seed, probes=10**9, time_budget=budget
-    )
-    out: dict[str, Any] = {"mtes_count": None, "mtes_count_exact": False, "mtes_count_lower_bound": n}
-    if est.reliable:
-        out.update(
-            mtes_count_estimate=max(est.estimate, float(n)),
-            mtes_count_ci=[max(est.ci[0], float(n)), max(est.ci[1], float(n))],
-            mtes_count_method=f"ESTIMATE: {est.probes} lattice walks, seed {seed}, 95% normal interval",
-        )
-    return None, out

@@ -15,17 +15,46 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("model", help="model file (.yaml native or .json neutral)")
     p.add_argument("--json", action="store_true", help="print a machine-readable JSON report")
-    p.add_argument("--msos", action="store_true", help="list the MSO sets (when they can be enumerated)")
+    p.add_argument("--msos", action="store_true", help="list the MSO sets (when their count is exact)")
+    p.add_argument(
+        "--mso-method",
+        choices=("decomposed", "closure", "krysander"),
+        default="decomposed",
+        help="MSO enumeration method for --msos (default: decomposed, the library's default: "
+        "the compiled lattice search of fdi.mso)",
+    )
     p.add_argument("--plot", metavar="FILE", help="write FILE-dm.png and FILE-isolability.png")
     p.add_argument(
-        "--causality", choices=("mixed", "int", "der"), default="mixed", help="causality assumption"
+        "--causality",
+        choices=("mixed", "int", "der"),
+        default=None,
+        help="causality of detectability and isolability (default mixed); residual generators "
+        "are integrally causal, so with --residual-generators only int is accepted",
     )
     p.add_argument("--no-mtes", action="store_true", help="skip the MTES family")
     p.add_argument(
-        "--mso-budget", type=float, default=10.0, metavar="S", help="seconds for an exact MSO count"
+        "--mso-nodes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="search nodes for an exact MSO or MTES count (default 2,000,000); beyond, an estimate",
+    )
+    p.add_argument(
+        "--estimate-nodes",
+        type=int,
+        default=None,
+        metavar="N",
+        help="search nodes for a count estimate (default 1,500,000)",
+    )
+    p.add_argument(
+        "--precision",
+        type=float,
+        default=None,
+        metavar="P",
+        help="relative half-width of the 95%% interval of a count estimate (default 0.05)",
     )
     p.add_argument("--solvable", action="store_true", help="report how var_s was decided for every equation")
-    p.add_argument("--seed", type=int, default=0, help="seed of the randomised MSO count estimate")
+    p.add_argument("--seed", type=int, default=0, help="seed of the randomised count estimates")
     p.add_argument(
         "--residual-generators",
         choices=("all", "selected"),
@@ -83,6 +112,7 @@ def _generators(model, report, which: str) -> dict:
             else "test selection"
         )
         out["selection"] = sel.to_dict()
+    out["residual_generators_causality"] = "int"
     out["residual_generators"] = [
         {**g.to_dict(), "singular_edges": singular.get((g.mso, g.residual), [])} for g in gens
     ]
@@ -90,17 +120,37 @@ def _generators(model, report, which: str) -> dict:
     return out
 
 
+def _check_causality(args: argparse.Namespace) -> None:
+    """Residual generators are integrally causal (paper, Sec. III-A): reject another choice."""
+    from fdi.errors import AnalysisError
+
+    if args.residual_generators and args.causality not in (None, "int"):
+        raise AnalysisError(
+            f"--causality {args.causality} cannot be honoured by --residual-generators: the generators "
+            "are built with integral causality only (docs/causality.md); use --causality int or leave it out"
+        )
+
+
 def run(args: argparse.Namespace) -> int:
+    from fdi import mso
     from fdi.analysis import analyze
     from fdi.model import load_model
 
+    _check_causality(args)
+    if args.precision is not None and not 0 < args.precision < 1:
+        from fdi.errors import AnalysisError
+
+        raise AnalysisError(f"--precision must be between 0 and 1, got {args.precision}")
     model = load_model(args.model)
     report = analyze(
         model,
-        causality=args.causality,
+        causality=args.causality or "mixed",
         with_mtes=not args.no_mtes,
         with_msos=args.msos,
-        mso_time_budget=args.mso_budget,
+        mso_method=args.mso_method,
+        exact_nodes=mso.EXACT_NODES if args.mso_nodes is None else args.mso_nodes,
+        estimate_nodes=mso.ESTIMATE_NODES if args.estimate_nodes is None else args.estimate_nodes,
+        precision=mso.PRECISION if args.precision is None else args.precision,
         progress=not args.json and sys.stderr.isatty(),
         seed=args.seed,
     )
@@ -128,7 +178,8 @@ def run(args: argparse.Namespace) -> int:
                 print("  MSO", " ".join(s))
         if "residual_generators" in data:
             print(
-                f"residual generators ({data['residual_generators_source']}): {len(data['residual_generators'])}; "
+                f"residual generators ({data['residual_generators_source']}, integral causality): "
+                f"{len(data['residual_generators'])}; "
                 + ", ".join(f"{k} {v}" for k, v in data["residual_generator_classes"].items())
             )
             for g in data["residual_generators"]:
