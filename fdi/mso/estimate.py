@@ -103,9 +103,9 @@ class CountEstimate:
 
     @property
     def reliable(self) -> bool:
-        """Enough walks for the normal interval (at least two per stratum, 30 in all) and an
-        interval whose lower end is above zero."""
-        return (self.walks >= 30 or self.strata == 0) and self.ci[0] > 0
+        """Enough walks for the normal interval (30 at least) and a positive estimate; the
+        interval says how precise it is."""
+        return (self.walks >= 30 or self.strata == 0) and self.estimate > 0
 
     # names kept from the single-stream estimator
     @property

@@ -1,14 +1,15 @@
-"""The lattice-walk count estimator: no dead ends, and the truth inside its 95% interval."""
+"""The count estimator: unbiased walks, honest intervals, the same answer from both cores."""
 
 from __future__ import annotations
 
 import pytest
 
 from fdi.model.structural import StructuralModel
+from fdi.mso import count_msos, count_mtes
 from fdi.mso.engine import PSOEngine
-from fdi.mso.estimate import estimate_circuit_count
+from fdi.mso.estimate import estimate_circuit_count, splitmix64
 from fdi.mso.mtes import CircuitSearch
-from fdi.testing.synthetic import chain_model, random_dynamic_model
+from fdi.testing.synthetic import chain_model, random_dynamic_model, sensor_model
 
 
 def _search(m: StructuralModel, *, mtes: bool) -> CircuitSearch:
@@ -21,39 +22,57 @@ def _search(m: StructuralModel, *, mtes: bool) -> CircuitSearch:
     return CircuitSearch(m.eq_vars, plus, rows)
 
 
-CASES: list = [
-    # (model, MTES instead of MSO, exact count)
+def test_native_and_python_estimates_are_bit_identical() -> None:
+    search = _search(random_dynamic_model(30, 22, 4, density=0.12, seed=0), mtes=False)
+    for kw in ({}, {"depth": 1, "exact_below": 3}, {"beta": 0.0, "exact_below": 0}):
+        a = estimate_circuit_count(search, seed=5, min_walks=60, core="native", **kw)
+        b = estimate_circuit_count(search, seed=5, min_walks=60, core="python", **kw)
+        assert (a.estimate, a.ci, a.walks, a.nodes) == (b.estimate, b.ci, b.walks, b.nodes)
+
+
+def test_seed_makes_the_estimate_reproducible() -> None:
+    search = _search(random_dynamic_model(30, 22, 4, density=0.12, seed=0), mtes=False)
+    a = estimate_circuit_count(search, seed=5)
+    b = estimate_circuit_count(search, seed=5)
+    c = estimate_circuit_count(search, seed=6)
+    assert a.estimate == b.estimate and a.ci == b.ci
+    assert c.estimate != a.estimate
+
+
+def test_splitmix64_reference_values() -> None:
+    # first outputs of splitmix64 from state 0 (Steele, Lea & Flood 2014; also Java's SplittableRandom)
+    state, x = splitmix64(0)
+    assert x == 0xE220A8397B1DCDAF
+    _, y = splitmix64(state)
+    assert y == 0x6E789E6AA1B965F4
+
+
+# Coverage on small models and on models with exact counts between 1e4 and 1e6 (the last
+# three; the exact search counts them in well under a second): 20 seeds each, the 95% interval
+# must hold the truth at least 17 times (a binomial(20, 0.95) falls below that with p = 1.6 %;
+# the seeds are fixed, so the test is deterministic).
+COVERAGE: list = [
     (lambda: random_dynamic_model(30, 22, 4, density=0.12, seed=0), False, 1552),
     (lambda: random_dynamic_model(30, 22, 4, density=0.12, seed=0), True, 1249),
     (lambda: random_dynamic_model(36, 26, 4, density=0.1, seed=1), False, 930),
     (lambda: random_dynamic_model(40, 30, 5, density=0.09, seed=2), True, 1207),
     (lambda: chain_model(60, 10, seed=1, extra_edges=8), False, 104),
+    (lambda: sensor_model(density=0.04, seed=511), False, 39_385),
+    (lambda: sensor_model(density=0.045, seed=511), False, 226_873),
+    (lambda: sensor_model(density=0.0475, seed=511, n_faults=30), True, 7_198),
 ]
 
 
-@pytest.mark.parametrize("case", range(len(CASES)))
-def test_truth_inside_the_interval(case) -> None:
-    make, mtes, known = CASES[case]
-    search = _search(make(), mtes=mtes)
-    exact = sum(1 for _ in search.circuits())
-    assert exact == known
-    est = estimate_circuit_count(search, seed=11, probes=300)
-    assert est.hits == est.probes == 300  # every walk ends in a circuit
-    assert est.reliable
-    assert est.ci[0] <= exact <= est.ci[1]
-    assert est.relative_half_width < 0.5
-
-
-def test_estimate_is_exact_on_a_plain_chain() -> None:
-    # Without extra couplings every MSO is a segment between two sensors; the lattice of a
-    # chain is symmetric enough that each walk is close to the truth, C(r + 1, 2).
-    search = _search(chain_model(40, 6), mtes=False)
-    est = estimate_circuit_count(search, seed=0, probes=50)
-    assert est.ci[0] <= 21 <= est.ci[1]
-
-
-def test_seed_makes_the_estimate_reproducible() -> None:
-    search = _search(random_dynamic_model(30, 22, 4, density=0.12, seed=0), mtes=False)
-    a = estimate_circuit_count(search, seed=5, probes=40)
-    b = estimate_circuit_count(search, seed=5, probes=40)
-    assert a.estimate == b.estimate and a.ci == b.ci
+@pytest.mark.parametrize("case", range(len(COVERAGE)))
+def test_interval_coverage(case) -> None:
+    make, mtes, known = COVERAGE[case]
+    m = make()
+    counted = count_mtes(m) if mtes else count_msos(m)
+    assert counted.exact and counted.count == known
+    search = _search(m, mtes=mtes)
+    inside = 0
+    for seed in range(20):
+        est = estimate_circuit_count(search, seed=seed, precision=0.1)
+        assert est.reliable and est.relative_half_width < 0.2
+        inside += est.ci[0] <= known <= est.ci[1]
+    assert inside >= 17

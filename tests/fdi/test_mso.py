@@ -103,14 +103,25 @@ def test_mtes_textbook(dc_motor) -> None:
 
 def test_count_estimate_is_labelled() -> None:
     m = random_dynamic_model(18, 12, 0, density=0.15, seed=0)
-    exact = count_msos(m, time_budget=60)
+    exact = count_msos(m)
     assert exact.exact and exact.count == len(msos(m))
-    # cap=1 stops the exact enumeration after two sets, so the estimate is reported
-    est = count_msos(m, cap=1, estimate_probes=400, estimate_budget=10, seed=3)
+    # a budget of 3 nodes stops the exact search, so the labelled estimate is reported
+    est = count_msos(m, exact_nodes=3, seed=3)
     assert not est.exact and est.estimate is not None
     d = est.to_dict()
-    assert d["mso_count"] is None and d["mso_count_lower_bound"] == 2
-    assert est.estimate.reliable and est.estimate.hits == est.estimate.probes  # no dead ends
+    assert d["mso_count"] is None and d["mso_count_lower_bound"] == est.lower_bound
+    assert est.lower_bound < exact.count
+    assert est.estimate.reliable
     lo, hi = d["mso_count_ci"]
     assert "ESTIMATE" in d["mso_count_method"]
     assert lo <= exact.count <= hi
+
+
+def test_count_budget_is_in_nodes_and_the_same_for_both_cores() -> None:
+    m = random_dynamic_model(30, 22, 4, density=0.12, seed=0)
+    for budget in (50, 400, 10**6):
+        a = count_msos(m, exact_nodes=budget, seed=1, core="native")
+        b = count_msos(m, exact_nodes=budget, seed=1, core="python")
+        assert (a.exact, a.count, a.lower_bound, a.nodes) == (b.exact, b.count, b.lower_bound, b.nodes)
+        assert a.to_dict()["mso_count_nodes"] == a.nodes
+    assert count_msos(m).count == 1552

@@ -1,0 +1,66 @@
+"""The compiled MSO core against the Python reference search: same sets, same order."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from fdi.model.structural import StructuralModel
+from fdi.mso import count_msos, count_mtes, mso_sets, mtes_sets
+from fdi.mso import native
+from fdi.testing.synthetic import chain_model, random_dynamic_model
+
+pytestmark = pytest.mark.skipif(not native.available(), reason="no C compiler: " + native.status())
+
+
+@st.composite
+def models(draw) -> StructuralModel:
+    ne = draw(st.integers(6, 22))
+    nv = draw(st.integers(3, ne - 2))
+    states = draw(st.integers(0, 3))
+    density = draw(st.floats(0.1, 0.35))
+    n_faults = draw(st.integers(1, ne))
+    seed = draw(st.integers(0, 10**6))
+    return random_dynamic_model(ne, nv, min(states, nv), density=density, n_faults=n_faults, seed=seed)
+
+
+@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(models())
+def test_same_msos_and_mtes_in_the_same_order(m) -> None:
+    assert list(mso_sets(m, core="native")) == list(mso_sets(m, core="python"))
+    assert list(mtes_sets(m, core="native")) == list(mtes_sets(m, core="python"))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_wide_structures_use_multiword_bitsets(seed) -> None:
+    # 70 to 260 lumped rows: the 2-, 3-, 4-word and generic builds of the core
+    n = (80, 140, 200, 300)[seed]
+    m = random_dynamic_model(n, int(n * 0.8), 4, density=3.0 / n, n_faults=n // 3, seed=seed)
+    mt_native = list(mtes_sets(m, core="native"))
+    assert mt_native == list(mtes_sets(m, core="python"))
+    a = count_msos(m, exact_nodes=20_000, core="native")
+    b = count_msos(m, exact_nodes=20_000, core="python")
+    assert (a.exact, a.count, a.lower_bound, a.nodes) == (b.exact, b.count, b.lower_bound, b.nodes)
+
+
+def test_chain_counts_and_mtes_count() -> None:
+    for r in (6, 12, 20):
+        assert count_msos(chain_model(130, r)).count == (r + 1) * r // 2
+    m = random_dynamic_model(26, 19, 3, density=0.13, seed=3)
+    assert count_mtes(m).count == 1613  # FDT's MTES() count (tests/fdi/test_mtes.py)
+
+
+def test_without_a_compiler_the_python_search_is_used() -> None:
+    code = (
+        "from fdi.mso import native, mso_sets, core_status\n"
+        "from fdi.testing.synthetic import chain_model\n"
+        "print(native.available(), len(list(mso_sets(chain_model(40, 5)))), core_status())\n"
+    )
+    env = {**os.environ, "FDI_NO_CC": "1"}
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    assert out.stdout.startswith("False 15 FDI_NO_CC is set: the Python reference search is used")
