@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-
 # fdi.numeric.pyback.INTEGRATORS, spelled out so that building the parser imports no sympy
 # (tests/testbed/test_cli_imports.py checks that the two agree)
 INTEGRATORS: tuple[str, ...] = ("rk4", "euler", "trapezoidal", "backward-euler")

@@ -11,8 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fdi.model.structural import StructuralModel
-from fdi.mso import count_msos, count_mtes, mso_sets, mtes_sets
-from fdi.mso import native
+from fdi.mso import count_msos, count_mtes, mso_sets, mtes_sets, native
 from fdi.testing.synthetic import chain_model, random_dynamic_model
 
 pytestmark = pytest.mark.skipif(not native.available(), reason="no C compiler: " + native.status())
