@@ -2,8 +2,10 @@
 
 Run as ``python tests/benchmarks/bench_mso.py [--quick]`` (not collected by pytest).
 
-Models: FDT's bundled three_tank, electric_motor and induction_motor, and the chain-like
-``fdi.testing.synthetic.chain_model(130, r)`` for redundancy r = 8, 10, ..., 20. FDT runs in a
+Models: FDT's bundled three_tank, electric_motor and induction_motor, the dense random plant
+``fdi.testing.synthetic.sensor_model(seed=511)`` (40 unknowns, 8 sensors, 10 faults, 3 extra
+equations: 739,194 MSOs), and the chain-like ``fdi.testing.synthetic.chain_model(130, r)`` for
+redundancy r = 8, 10, ..., 20. FDT runs in a
 subprocess with a timeout (the issue measured 85 s at r = 18 and 596 s at r = 20 on this
 2-core box; our README run, under load, 183 s and 1,202 s);
 ``--quick`` skips FDT above r = 16 and shortens the UAV budgets. Each row checks that both
@@ -11,8 +13,9 @@ families are identical and prints both times and their ratio. Ours is the median
 runs of ``list(mso_sets(model))`` (the default, decomposed search).
 
 Then, on the fixed-wing UAV model (fdi/models/fixed_wing_uav.yaml): DM decomposition,
-detectability, isolability, the MTES stream within a time budget (count, rate, peak RSS), and
-the MSO count (exact within a budget, else the labelled estimate and its interval).
+detectability, isolability, and the MTES and MSO counts by the one rule of
+``fdi.mso.count_msos`` / ``count_mtes`` (exact within a node budget, else the estimate to
++-5 %, 95 % interval, within a node budget), with their wall time.
 """
 
 from __future__ import annotations
@@ -34,12 +37,9 @@ from fdi.diagnosability import detectability, isolability  # noqa: E402
 from fdi.model import load_model  # noqa: E402
 from fdi.model.fdt import fdt_rows_to_names, from_fdt, to_fdt  # noqa: E402
 from fdi.model.structural import StructuralModel  # noqa: E402
-from fdi.mso import count_msos, mso_sets, mtes_sets  # noqa: E402
-from fdi.mso.engine import PSOEngine  # noqa: E402
-from fdi.mso.estimate import estimate_circuit_count  # noqa: E402
-from fdi.mso.mtes import CircuitSearch  # noqa: E402
+from fdi.mso import core_status, count_msos, count_mtes, mso_sets  # noqa: E402
 from fdi.structure import dulmage_mendelsohn, redundancy  # noqa: E402
-from fdi.testing.synthetic import chain_model  # noqa: E402
+from fdi.testing.synthetic import chain_model, sensor_model  # noqa: E402
 
 BUNDLED = ("three_tank", "electric_motor", "induction_motor")
 CHAIN_REDUNDANCIES = (8, 10, 12, 14, 16, 18, 20)
@@ -53,6 +53,8 @@ def build(spec: str) -> StructuralModel:
         return from_fdt(getattr(_fdt().models, args[0]))
     if kind == "chain":
         return chain_model(int(args[0]), int(args[1]))
+    if kind == "sensor":
+        return sensor_model(seed=int(args[0]))
     raise ValueError(f"unknown model spec '{spec}'")
 
 
@@ -107,15 +109,16 @@ def peak_rss_mb() -> float:
 
 
 def bench_mso(quick: bool, timeout: float) -> list[dict]:
-    specs = [f"fdt:{n}" for n in BUNDLED] + [f"chain:130:{r}" for r in CHAIN_REDUNDANCIES]
+    specs = [f"fdt:{n}" for n in BUNDLED] + ["sensor:511"] + [f"chain:130:{r}" for r in CHAIN_REDUNDANCIES]
     rows = []
-    header = f"{'model':<26} {'eqs':>4} {'red':>4} {'MSOs':>6} {'FDT s':>9} {'ours s':>9} {'ratio':>8}  same"
+    print(f"search core: {core_status()}")
+    header = f"{'model':<26} {'eqs':>4} {'red':>4} {'MSOs':>7} {'FDT s':>9} {'ours s':>9} {'ratio':>8}  same"
     print(header)
     print("-" * len(header))
     for spec in specs:
         model = build(spec)
         red = redundancy(model)
-        ours_s, ours = time_ours(model)
+        ours_s, ours = time_ours(model, repeats=1 if spec.startswith("sensor") else 3)
         skip = quick and spec.startswith("chain") and red > 16
         if skip:
             fdt_s, fdt_rows, note = None, None, "skipped (--quick)"
@@ -141,7 +144,7 @@ def bench_mso(quick: bool, timeout: float) -> list[dict]:
         ratio_txt = f"{ratio:7.0f}x" if ratio is not None else f"{'-':>8}"
         same_txt = {True: "yes", False: "NO", None: "-"}[same]
         print(
-            f"{spec:<26} {model.n_equations:>4} {red:>4} {len(ours):>6} {fdt_txt} {ours_s:9.4f} {ratio_txt}  "
+            f"{spec:<26} {model.n_equations:>4} {red:>4} {len(ours):>7} {fdt_txt} {ours_s:9.4f} {ratio_txt}  "
             f"{same_txt} {note}",
             flush=True,
         )
@@ -177,55 +180,17 @@ def bench_uav(quick: bool) -> dict:
         f"  isolability             {out['isolability_seconds']:8.3f} s   "
         f"{iso.n_isolable_pairs} ordered pairs isolable"
     )
-    budget = 20.0 if quick else 120.0
-    t0 = time.perf_counter()
-    n = 0
-    finished = True
-    for _ in mtes_sets(model):
-        n += 1
-        if time.perf_counter() - t0 > budget:
-            finished = False
-            break
-    seconds = time.perf_counter() - t0
-    out.update(mtes_count=n, mtes_finished=finished, mtes_seconds=seconds, mtes_peak_rss_mb=peak_rss_mb())
-    status = "all" if finished else f"first {n} (budget {budget:.0f} s, not finished)"
-    print(
-        f"  MTES stream             {seconds:8.3f} s   {status}; {n / seconds:,.0f} MTES/s; "
-        f"peak RSS {out['mtes_peak_rss_mb']:.0f} MB"
-    )
-    est_budget = 15.0 if quick else 50.0
-    if not finished:
-        plus, _ = PSOEngine(model).plus(range(model.n_equations))
-        faults = frozenset(i for i, e in enumerate(model.equations) if e.faults)
-        e = estimate_circuit_count(
-            CircuitSearch(model.eq_vars, plus, faults), probes=10**9, time_budget=est_budget
-        )
-        out["mtes_estimate"] = {
-            "estimate": e.estimate,
-            "ci": list(e.ci),
-            "walks": e.probes,
-            "seconds": e.seconds,
-        }
-        print(
-            f"  MTES count estimate     {e.seconds:8.3f} s   {e.estimate:.3g}, 95% CI [{e.ci[0]:.3g}, {e.ci[1]:.3g}] "
-            f"({e.probes} lattice walks)"
-        )
-    count = count_msos(
-        model, time_budget=5.0 if quick else 10.0, estimate_probes=10**9, estimate_budget=est_budget
-    )
-    out["mso_count"] = count.to_dict()
-    d = out["mso_count"]
-    if d["mso_count_exact"]:
-        print(f"  MSO count               {count.seconds:8.3f} s   exact: {d['mso_count']}")
-    else:
-        est = d.get("mso_count_estimate")
-        ci = d.get("mso_count_ci")
-        txt = f"estimate {est:.3g}, 95% CI [{ci[0]:.3g}, {ci[1]:.3g}]" if est is not None else "no estimate"
-        print(
-            f"  MSO count               {count.seconds:8.3f} s   {txt}; "
-            f"lower bound {d['mso_count_lower_bound']} enumerated"
-        )
-        print(f"                                       ({d['mso_count_method']})")
+    nodes = 1_000_000 if quick else 6_000_000
+    for kind, fn in (("mtes", count_mtes), ("mso", count_msos)):
+        c = fn(model, estimate_nodes=nodes, precision=0.05)
+        out[f"{kind}_count"] = c.to_dict()
+        lo, hi = c.interval
+        label = f"{kind.upper()} count"
+        print(f"  {label:<23} {c.seconds:8.3f} s   {c.describe()}")
+        if not c.exact:
+            print(
+                f"                                       95% CI [{lo:.4g}, {hi:.4g}], {c.nodes:,} search nodes"
+            )
     return out
 
 
@@ -242,13 +207,21 @@ def main(argv: list[str] | None = None) -> int:
     rows = bench_mso(args.quick, args.fdt_timeout)
     uav = bench_uav(args.quick)
     bad = [r["model"] for r in rows if r["identical"] is False]
-    slow = [r["model"] for r in rows if r["redundancy"] >= 18 and r["ratio"] is not None and r["ratio"] < 100]
+    slow = [
+        r["model"]
+        for r in rows
+        if r["ratio"] is not None
+        and (
+            (r["model"].startswith("chain") and r["redundancy"] >= 16 and r["ratio"] < 100)
+            or (r["model"].startswith("sensor") and r["ratio"] < 2)
+        )
+    ]
     if args.json:
         args.json.write_text(json.dumps({"mso": rows, "uav": uav}, indent=2))
     if bad:
         print(f"\nFAIL: MSO families differ from FDT on {bad}")
     if slow:
-        print(f"\nFAIL: less than 100x faster than FDT at redundancy >= 18 on {slow}")
+        print(f"\nFAIL: below target (100x FDT on chains at r >= 16, 2x on the sensor model) on {slow}")
     return 1 if bad or slow else 0
 
 
