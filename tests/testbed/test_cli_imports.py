@@ -55,3 +55,14 @@ def test_analyze_help_documents_the_mso_method() -> None:
     )
     assert out.returncode == 0
     assert "--mso-method" in out.stdout and "default: decomposed" in out.stdout
+
+
+def test_listing_the_scenarios_loads_no_numerical_stack() -> None:
+    # `testbed scenarios` parses scenario files only (jsbsim's module is a 6 ms import)
+    code = (
+        "import contextlib, io\n"
+        "from testbed.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    main(['scenarios'])\n"
+    )
+    assert set(_loaded(code)) <= {"jsbsim"}

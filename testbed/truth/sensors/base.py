@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from scipy.signal import lfilter
 
 from fdi.errors import ScenarioError, did_you_mean
 
@@ -134,6 +133,8 @@ class Sensor(ABC):
                 drive = np.empty(n)
                 drive[0] = model.bias * b0
                 drive[1:] = model.bias * np.sqrt(1.0 - a * a) * innov[1:]
+                from scipy.signal import lfilter  # lazy: keeps `testbed scenarios` light
+
                 bias = lfilter([1.0], [1.0, -a], drive)
             errors[term] = bias + model.noise * white
             biases[term] = float(bias[0])
