@@ -54,7 +54,8 @@ def test_analyze_help_documents_the_mso_method() -> None:
         [sys.executable, "-m", "testbed.cli", "analyze", "--help"], capture_output=True, text=True
     )
     assert out.returncode == 0
-    assert "--mso-method" in out.stdout and "default: decomposed" in out.stdout
+    text = " ".join(out.stdout.split())
+    assert "--mso-method" in text and "(default: decomposed," in text
 
 
 def test_listing_the_scenarios_loads_no_numerical_stack() -> None:
