@@ -20,7 +20,7 @@ available, and on the Python reference search otherwise (same sets, same order, 
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from itertools import chain
 from typing import Any, Literal
@@ -33,7 +33,7 @@ from .closure import closure_msos
 from .engine import PSOEngine
 from .estimate import CountEstimate, MSOCountEstimate, estimate_circuit_count
 from .krysander import krysander_msos
-from .mtes import CircuitSearch
+from .mtes import CircuitSearch, _bits
 from .smallest import ILPSolution, SmallestMSOSearch
 
 Method = Literal["auto", "decomposed", "closure", "krysander", "smallest"]
@@ -82,17 +82,21 @@ def core_status(core: Core = "auto") -> str:
     return native.status()
 
 
-def _circuit_rows(search: CircuitSearch, core: Core) -> Iterator[frozenset[int]]:
-    """Model rows of every circuit of ``search``, in the search order."""
+def _circuit_labels(
+    search: CircuitSearch, core: Core, labels: Sequence[Any] | None = None
+) -> Iterator[frozenset[Any]]:
+    """Every circuit of ``search`` in the search order, as a frozenset of its model rows, or of
+    ``labels[row]`` when labels are given (one pass, no intermediate row sets)."""
+    members = search.structure.members
+    lumped = [tuple(labels[r] for r in rows) for rows in members] if labels is not None else members
     ns = _native(search, core)
     if ns is None:
         for p in search.circuits():
-            yield search.rows_of(p)
+            yield frozenset(chain.from_iterable(lumped[k] for k in _bits(p)))
         return
-    members = search.structure.members
     for batch in ns.row_sets():
         for t in batch:
-            yield frozenset(chain.from_iterable(members[k] for k in t))
+            yield frozenset(chain.from_iterable(lumped[k] for k in t))
 
 
 def mso_sets(
@@ -156,7 +160,15 @@ def mso_sets(
         gen: Iterator[frozenset[int]]
         if method == "decomposed":
             circuits = CircuitSearch(model.eq_vars, plus, frozenset(range(model.n_equations)))
-            gen = _circuit_rows(circuits, core)
+            if max_size is None and not faulty_only:  # straight to names
+                for s in _circuit_labels(circuits, core, names):
+                    bar.update(1)
+                    yield s
+                    count += 1
+                    if limit is not None and count >= limit:
+                        return
+                return
+            gen = _circuit_labels(circuits, core)
         elif method == "closure":
             gen = closure_msos(engine, plus)
         else:
@@ -203,12 +215,11 @@ def mtes_sets(
     search = _mtes_search(model)
     if search is None:
         return
-    names = model.equation_names
     bar = _progress(progress, "MTES sets")
     try:
-        for s in _circuit_rows(search, core):
+        for s in _circuit_labels(search, core, model.equation_names):
             bar.update(1)
-            yield frozenset(names[i] for i in s)
+            yield s
     finally:
         bar.close()
 

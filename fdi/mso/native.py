@@ -211,13 +211,19 @@ class NativeSearch:
         finally:
             lib.en_free(en)
 
-    def row_sets(self, batch: int = 4096) -> Iterator[list[tuple[int, ...]]]:
-        """Circuits as sorted tuples of super rows, batch by batch."""
+    def row_sets(self, batch: int = 4096) -> Iterator[list[list[int]]]:
+        """Circuits as ascending lists of super rows, batch by batch."""
         for b in self.batches(batch):
             bits = np.unpackbits(b.view(np.uint8), axis=1, bitorder="little")[:, : self.n]
             ii, jj = np.nonzero(bits)
-            cuts = np.flatnonzero(np.diff(ii)) + 1
-            yield [tuple(x) for x in np.split(jj, cuts)] if len(jj) else []
+            flat = jj.tolist()
+            ends = np.cumsum(np.bincount(ii, minlength=len(b))).tolist()
+            out = []
+            start = 0
+            for e in ends:
+                out.append(flat[start:e])
+                start = e
+            yield out
 
     # -- estimator ---------------------------------------------------------------------
     def build_strata(self, depth: int, exact_below: int, max_strata: int) -> tuple[int, float, int]:
