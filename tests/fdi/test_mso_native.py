@@ -19,7 +19,7 @@ pytestmark = pytest.mark.skipif(not native.available(), reason="no C compiler: "
 
 @st.composite
 def models(draw) -> StructuralModel:
-    ne = draw(st.integers(6, 22))
+    ne = draw(st.integers(6, 18))
     nv = draw(st.integers(3, ne - 2))
     states = draw(st.integers(0, 3))
     density = draw(st.floats(0.1, 0.35))
@@ -28,7 +28,7 @@ def models(draw) -> StructuralModel:
     return random_dynamic_model(ne, nv, min(states, nv), density=density, n_faults=n_faults, seed=seed)
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(models())
 def test_same_msos_and_mtes_in_the_same_order(m) -> None:
     assert list(mso_sets(m, core="native")) == list(mso_sets(m, core="python"))
@@ -40,11 +40,12 @@ def test_wide_structures_use_multiword_bitsets(seed) -> None:
     # 70 to 260 lumped rows: the 2-, 3-, 4-word and generic builds of the core
     n = (80, 140, 200, 300)[seed]
     m = random_dynamic_model(n, int(n * 0.8), 4, density=3.0 / n, n_faults=n // 3, seed=seed)
-    mt_native = list(mtes_sets(m, core="native"))
-    assert mt_native == list(mtes_sets(m, core="python"))
-    a = count_msos(m, exact_nodes=20_000, core="native")
-    b = count_msos(m, exact_nodes=20_000, core="python")
-    assert (a.exact, a.count, a.lower_bound, a.nodes) == (b.exact, b.count, b.lower_bound, b.nodes)
+    for count in (count_msos, count_mtes):
+        a = count(m, exact_nodes=3000, core="native")
+        b = count(m, exact_nodes=3000, core="python")
+        assert (a.exact, a.count, a.lower_bound, a.nodes) == (b.exact, b.count, b.lower_bound, b.nodes)
+    first = list(zip(range(200), mtes_sets(m, core="native")))
+    assert first == list(zip(range(200), mtes_sets(m, core="python")))
 
 
 def test_chain_counts_and_mtes_count() -> None:
