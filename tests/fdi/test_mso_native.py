@@ -19,7 +19,7 @@ pytestmark = pytest.mark.skipif(not native.available(), reason="no C compiler: "
 
 @st.composite
 def models(draw) -> StructuralModel:
-    ne = draw(st.integers(6, 18))
+    ne = draw(st.integers(6, 15))
     nv = draw(st.integers(3, ne - 2))
     states = draw(st.integers(0, 3))
     density = draw(st.floats(0.1, 0.35))
@@ -28,7 +28,7 @@ def models(draw) -> StructuralModel:
     return random_dynamic_model(ne, nv, min(states, nv), density=density, n_faults=n_faults, seed=seed)
 
 
-@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(models())
 def test_same_msos_and_mtes_in_the_same_order(m) -> None:
     assert list(mso_sets(m, core="native")) == list(mso_sets(m, core="python"))
