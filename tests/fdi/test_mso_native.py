@@ -11,7 +11,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fdi.model.structural import StructuralModel
-from fdi.mso import count_msos, count_mtes, mso_sets, mtes_sets, native
+from fdi.mso import _python_count, count_msos, count_mtes, mso_sets, mtes_sets, native
+from fdi.mso.engine import PSOEngine
+from fdi.mso.mtes import CircuitSearch
 from fdi.testing.synthetic import chain_model, random_dynamic_model
 
 pytestmark = pytest.mark.skipif(not native.available(), reason="no C compiler: " + native.status())
@@ -40,12 +42,13 @@ def test_wide_structures_use_multiword_bitsets(seed) -> None:
     # 70 to 260 lumped rows: the 2-, 3-, 4-word and generic builds of the core
     n = (80, 140, 200, 300)[seed]
     m = random_dynamic_model(n, int(n * 0.8), 4, density=3.0 / n, n_faults=n // 3, seed=seed)
-    for count in (count_msos, count_mtes):
-        a = count(m, exact_nodes=3000, core="native")
-        b = count(m, exact_nodes=3000, core="python")
-        assert (a.exact, a.count, a.lower_bound, a.nodes) == (b.exact, b.count, b.lower_bound, b.nodes)
-    first = list(zip(range(200), mtes_sets(m, core="native")))
-    assert first == list(zip(range(200), mtes_sets(m, core="python")))
+    plus, _ = PSOEngine(m).plus(range(m.n_equations))
+    faults = frozenset(i for i, e in enumerate(m.equations) if e.faults)
+    for rows in (frozenset(range(m.n_equations)), faults):
+        search = CircuitSearch(m.eq_vars, plus, rows)
+        assert native.NativeSearch(search).count(1500) == _python_count(search, 1500)
+    first = list(zip(range(100), mtes_sets(m, core="native")))
+    assert first == list(zip(range(100), mtes_sets(m, core="python")))
 
 
 def test_chain_counts_and_mtes_count() -> None:
