@@ -356,7 +356,8 @@ def estimate_circuit_count(
     # interval come from these walks alone, so stopping early on a lucky spread biases nothing
     est, se, sd, counts = summary()
     n1 = int(counts.sum())
-    need = n1 * (Z95 * se / (precision * est)) ** 2 if est > 0 else float(n1)
+    # 25 % more than projected: the projection uses stage 1's spread, which heavy tails bias low
+    need = 1.25 * n1 * (Z95 * se / (precision * est)) ** 2 if est > 0 else float(n1)
     per_walk = max(1.0, (nodes - build_nodes) / n1)
     affordable = max(0.0, (max_nodes - nodes) / per_walk)
     n2 = int(max(min_walks, min(need, affordable)))
