@@ -144,6 +144,9 @@ class Sequential:
     the filter; with ``adapt_noise`` each residual's noise follows its high-frequency level over
     ``noise_window`` seconds (turbulence). With ``whiten`` the normalised innovations are
     whitened by an AR model fitted on the fault-free calibration flights before the CUSUM.
+    A residual whose innovations are not stationary (their AR coefficients sum above
+    ``stationarity_limit``: the filter cannot hold its drift, and a step would show at
+    ``1 - sum`` of its size once whitened) is not tested.
     """
 
     __pydantic_config__ = CONFIG
@@ -161,6 +164,10 @@ class Sequential:
     whiten: Annotated[
         int, Spec(ge=0, le=20, doc="largest AR order of the innovations' noise model (BIC; 0: none)")
     ] = 4
+    stationarity_limit: Annotated[
+        float,
+        Spec(gt=0, lt=1, doc="innovations whose AR coefficients sum above this drift: not tested"),
+    ] = 0.9
 
     def __post_init__(self) -> None:
         check_fields(self)

@@ -67,18 +67,15 @@ def block_maxima(g: np.ndarray, time: np.ndarray, live_from: float, block_s: flo
     if len(t) == 0:
         return np.zeros(0)
     idx = np.floor((t - t[0]) / block_s).astype(int)
-    out = []
     span = t[-1] - t[0]
-    for b in range(int(idx.max()) + 1):
-        sel = idx == b
-        if not sel.any():
-            continue
-        if (b + 1) * block_s > span + 1e-9 and (span - b * block_s) < 0.5 * block_s:
-            continue
-        v = x[sel]
-        v = v[np.isfinite(v)]
-        out.append(float(v.max()) if len(v) else 0.0)
-    return np.array(out)
+    starts = np.flatnonzero(np.diff(idx, prepend=-1))  # first sample of each non-empty block
+    blocks = idx[starts]
+    x = np.where(np.isfinite(x), x, -np.inf)
+    m = np.maximum.reduceat(x, starts)
+    m = np.where(np.isfinite(m), m, 0.0)  # a block with no finite sample counts as 0
+    # a last partial block counts when it holds at least half a block
+    full = ~(((blocks + 1) * block_s > span + 1e-9) & ((span - blocks * block_s) < 0.5 * block_s))
+    return m[full].astype(float)
 
 
 def _gev_level(maxima: np.ndarray, p: float) -> tuple[float, tuple[float, float, float]]:

@@ -142,12 +142,14 @@ class SequentialCalibration:
     blocks: int
     warnings: tuple[str, ...]
     peak: dict[str, float]  #: residual -> largest fault-free statistic seen in calibration
+    rate_interval: tuple[float, float] = (0.0, math.inf)  #: 95 % interval of the bank's rate [1/h]
 
     def to_json(self) -> dict[str, Any]:
         d = asdict(self)
         d["tracker"]["residuals"] = list(self.tracker.residuals)
         d["tracker"]["ar"] = {n: m.to_json() for n, m in self.tracker.ar.items()}
         d["warnings"] = list(self.warnings)
+        d["rate_interval"] = [v if math.isfinite(v) else "inf" for v in self.rate_interval]
         return d
 
     @classmethod
@@ -170,6 +172,7 @@ class SequentialCalibration:
             blocks=int(d["blocks"]),
             warnings=tuple(d["warnings"]),
             peak=dict(d["peak"]),
+            rate_interval=tuple(float(v) for v in d.get("rate_interval", (0.0, math.inf))),  # type: ignore[arg-type]
         )
 
 
@@ -178,27 +181,14 @@ def flight_frames(fdi: FdiSetup, log: Any, cfg: Sequential) -> Frames:
     return frames(fdi, np.asarray(log.time), fdi.binding.signals_from(log, fdi.bank.inputs), cfg.rate)
 
 
-def _frame_drift(fr: Sequence[Frames], name: str, policy: ThresholdPolicy) -> float:
-    series, tare = [], None
-    for f in fr:
-        settled = f.time >= policy.settling
-        x = np.asarray(f.residuals[name])[settled]
-        w = f.time[settled] < policy.live_from
-        base = np.nanmedian(x[w]) if w.any() and np.isfinite(x[w]).any() else 0.0
-        series.append(x - base)
-        tare = w
-    if tare is None:
-        return math.inf
-    return drift_ratio(series, tare)
-
-
 def calibrate_sequential(
     fr: Sequence[Frames], fdi: FdiSetup, policy: ThresholdPolicy
 ) -> SequentialCalibration:
     """The bias filter and rate-set CUSUM thresholds of a unit, from fault-free flights' frames.
 
-    Residuals that drift without bound (the drift rule, on these flights, which are as long as
-    the flights the unit will score) or are not finite are excluded.
+    Residuals that are not finite, or whose normalised innovations are not stationary on these
+    flights (an AR unit root, ``sequential.stationarity_limit``; the calibration flights are as
+    long as the flights the unit scores) are excluded.
 
     Raises
     ------
@@ -213,31 +203,39 @@ def calibrate_sequential(
     for n in fdi.names:
         if not all(np.isfinite(f.residuals[n]).mean() > 0.99 for f in fr):
             excluded[n] = "not finite"
-        elif not _frame_drift(fr, n, policy) <= policy.drift_limit:
-            excluded[n] = "drifting"
     biases = bias_states(fdi)
-    tracker = calibrate_tracker(
-        fr, biases, settling=policy.settling, live_from=policy.live_from, exclude=list(excluded)
+    kw = dict(settling=policy.settling, live_from=policy.live_from)
+    wk = dict(
+        max_order=max(1, cfg.whiten), noise_window=cfg.noise_window, adapt=cfg.adapt_noise, gate=cfg.gate
     )
-    for n in fdi.names:
-        if n not in excluded and n not in tracker.residuals:
-            excluded[n] = "degenerate"
-    if not tracker.residuals:
+    # the innovations' noise model whitens them and tells the residuals whose drift the filter
+    # cannot hold (a unit root: integrating residuals on flights this long); the filter is
+    # calibrated again without those, until none is left
+    for _ in range(4):
+        tracker = calibrate_tracker(fr, biases, exclude=list(excluded), **kw)
+        for n in fdi.names:
+            if n not in excluded and n not in tracker.residuals:
+                excluded[n] = "degenerate"
+        if not tracker.residuals:
+            raise SimulationError(
+                "sequential calibration: every residual is excluded (drifting, degenerate or not finite)"
+            )
+        tracker = whiten_tracker(fr, tracker, biases, **kw, **wk)
+        drifting = {
+            n: sum(m.coefficients)
+            for n, m in tracker.ar.items()
+            if sum(m.coefficients) > cfg.stationarity_limit
+        }
+        if not drifting:
+            break
+        for n, a in drifting.items():
+            excluded[n] = f"drifting (innovations' AR coefficients sum to {a:.3f})"
+    else:
         raise SimulationError(
-            "sequential calibration: every residual is excluded (drifting, degenerate or not finite)"
+            "sequential calibration: residuals kept drifting after four passes of the stationarity rule"
         )
-    if cfg.whiten:
-        tracker = whiten_tracker(
-            fr,
-            tracker,
-            biases,
-            settling=policy.settling,
-            live_from=policy.live_from,
-            max_order=cfg.whiten,
-            noise_window=cfg.noise_window,
-            adapt=cfg.adapt_noise,
-            gate=cfg.gate,
-        )
+    if not cfg.whiten:
+        tracker = replace(tracker, ar={})
     stats = []
     for f in fr:
         run = track(
@@ -266,6 +264,7 @@ def calibrate_sequential(
         blocks=th.blocks,
         warnings=th.warnings,
         peak=peak,
+        rate_interval=th.rate_interval,
     )
 
 
