@@ -155,6 +155,39 @@ def autocorrelation_time(x: np.ndarray, *, window: float = 5.0) -> float:
     return max(1.0, tau)
 
 
+def _segment_rms(res: Mapping[str, list[np.ndarray]], names: Sequence[str]) -> list[dict[str, float]]:
+    """Per segment: residual -> RMS of its finite samples."""
+    count = max((len(res[n]) for n in names), default=0)
+    out: list[dict[str, float]] = [{} for _ in range(count)]
+    for n in names:
+        for si, x in enumerate(res[n]):
+            x = x[np.isfinite(x)]
+            out[si][n] = float(np.sqrt(np.mean(x**2))) if len(x) else math.nan
+    return out
+
+
+def _misfit_notes(rms: list[dict[str, float]], kind: str, outlier: float) -> list[str]:
+    """Segments a residual fits far worse on than on the others: with the parameters right,
+    the fault-free segments' residuals are alike, so one that stands out ``outlier`` times
+    above the median of the other segments likely holds a fault (or a sensor the model lacks)."""
+    notes = []
+    if len(rms) < 2:
+        return notes
+    for si, seg in enumerate(rms):
+        worst, ratio = None, 0.0
+        for n, v in seg.items():
+            others = [r[n] for j, r in enumerate(rms) if j != si and math.isfinite(r.get(n, math.nan))]
+            ref = float(np.median(others)) if others else math.nan
+            if math.isfinite(v) and ref > 0 and v / ref > ratio:
+                worst, ratio = n, v / ref
+        if worst is not None and ratio > outlier:
+            notes.append(
+                f"{kind} segment {si}: residual {worst} is {ratio:.1f} times its RMS on the other "
+                f"segments after the fit; does this segment hold a fault?"
+            )
+    return notes
+
+
 def _wrap(x: np.ndarray) -> np.ndarray:
     return np.angle(np.exp(1j * x))
 
@@ -274,6 +307,7 @@ def identify(
     residuals: Sequence[str] | None = None,
     segment_biases: Mapping[str, float] | None = None,
     step: float = 1e-3,
+    outlier: float = 3.0,
     progress: Callable[[str], None] | None = None,
 ) -> Identification:
     """Identify the parameters of a residual bank on fault-free segments (module docstring).
@@ -314,6 +348,10 @@ def identify(
         parameters, so the model parameters do not absorb them.
     step
         Finite-difference step, in prior standard deviations.
+    outlier
+        A segment on which some residual's RMS after the fit exceeds this many times its
+        median over the other segments (of the same kind, fit or held out) is named in the
+        notes: fault-free segments fit alike, a fault in one does not.
 
     Raises
     ------
@@ -486,6 +524,8 @@ def identify(
     final = params_at(z, active)
     if not active[:nm].any():
         notes.append("no parameter is informed by the fit data: every parameter keeps its prior")
+    fit_rms = _segment_rms(prob.residuals(final, biases_at(z)), prob.names)
+    notes.extend(_misfit_notes(fit_rms, "fit", outlier))
     spread_before: dict[str, float] = {}
     spread_after: dict[str, float] = {}
     if held_out:
@@ -495,6 +535,7 @@ def identify(
                 x = np.concatenate(parts) if parts else np.zeros(0)
                 x = x[np.isfinite(x)]
                 store[n] = float(np.sqrt(np.mean(x**2))) if len(x) else math.nan
+        notes.extend(_misfit_notes(_segment_rms(check.residuals(final), prob.names), "held-out", outlier))
     return Identification(
         estimates=estimates,
         parameters=final,

@@ -218,11 +218,16 @@ def rate_thresholds(
             # beyond the calibration's own return period, never below what it has seen
             thresholds[n] = max(level, float(m.max())) if n_blocks * p < 1 else level
             methods[n], gevs[n] = "gev", fit
-            intervals[n] = _gev_rate_interval(m, fit, thresholds[n], per_hour)
+            lo, hi = _gev_rate_interval(m, fit, thresholds[n], per_hour)
+            if not math.isfinite(hi):
+                # the level lies beyond the fit's support (or the fit is degenerate): what the
+                # blocks themselves bound, no exceedance in n_blocks
+                lo, hi = _binomial_rate_interval(int(np.sum(m > thresholds[n])), n_blocks, per_hour)
+            intervals[n] = (lo, hi)
         else:
             thresholds[n] = 2.0 * float(m.max(initial=1.0))
             methods[n] = "gev"
-            intervals[n] = (0.0, math.inf)
+            intervals[n] = _binomial_rate_interval(0, n_blocks, per_hour) if n_blocks else (0.0, math.inf)
     warnings = []
     if n_blocks < 20:
         warnings.append(

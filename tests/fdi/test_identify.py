@@ -177,3 +177,19 @@ def test_per_segment_sensor_biases_are_estimated_as_nuisance() -> None:
     # without the nuisance biases the fit absorbs them: an estimate its own std cannot explain
     pk = plain.estimates["K"]
     assert abs(pk.estimate - TRUE_K) > 3 * pk.std and abs(pk.estimate - TRUE_K) > 3 * abs(k.estimate - TRUE_K)
+
+
+def test_a_segment_holding_a_fault_is_named_in_the_notes(lag) -> None:
+    clean = [_lag_segment(s) for s in (1, 2, 3)]
+    t, sig = _lag_segment(4)
+    y = sig["y"].copy()
+    y[t >= 20.0] += 0.3  # a sensor bias half way through: 30 times the noise
+    faulty = (t, {**sig, "y": y})
+    prior = {"K": 0.2, "T": 0.1}
+    ok = identify(lag, clean[:2], prior_std=prior, held_out=clean[2:], skip=2.0, decimate=5)
+    assert not [n for n in ok.notes if "hold a fault" in n]
+    bad = identify(lag, [clean[0], faulty, clean[1]], prior_std=prior, held_out=[clean[2], faulty], skip=2.0, decimate=5)
+    flagged = [n for n in bad.notes if "hold a fault" in n]
+    assert any(n.startswith("fit segment 1:") for n in flagged), bad.notes
+    assert any(n.startswith("held-out segment 1:") for n in flagged), bad.notes
+    assert not any(n.startswith(("fit segment 0", "fit segment 2", "held-out segment 0")) for n in flagged)
