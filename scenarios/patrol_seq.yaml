@@ -9,8 +9,8 @@ description: >
   crosswind: a racetrack of four turns, climbs of 20 m, descents and speed changes between 16 and
   20 m/s, as a mapping or surveillance UAV flies. Blade damage of 20 % (loss of C_T and C_P) at
   200 s, inside a climb. The FDI unit's parameters are each off by up to 10 % and are
-  identified on four fault-free patrols; its sequential tests are set for 0.1 false alarms
-  per flight hour on eight more.
+  identified on two fault-free patrols; its sequential tests are set for 0.1 false alarms
+  per flight hour on ten more.
 seed: 3
 aircraft: skywalker2013
 model: fixed_wing_uav
@@ -50,7 +50,7 @@ fdi:
   parameter_error: 0.1
   bank: selected
   integrator: rk4
-  identify: {fit_flights: 4}
+  identify: {fit_flights: 2}
   thresholds:
     calibration_flights: 12
     sequential: {false_alarms_per_hour: 0.1}

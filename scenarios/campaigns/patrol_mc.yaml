@@ -8,7 +8,7 @@ description: >
   Five-minute patrols of scenarios/patrol_seq.yaml (turns, climbs, descents, speed changes)
   in calm, light or moderate MIL-F-8785C turbulence with a mean wind of 0-5 m/s from any
   direction and dispersed sensor turn-on biases. Four FDI units, each with its own parameter
-  errors (up to 10 %), identified on four fault-free patrols of their own and calibrated on
+  errors (up to 10 %), identified on two fault-free patrols of their own and calibrated on
   twenty more. Blade damage (loss of C_T and C_P) of 20, 30 or 40 % starts at a random time
   between 40 and 280 s.
 base: ../patrol_seq.yaml
@@ -19,7 +19,7 @@ runs:
   fault_free: 400
 calibration:
   fdi_units: 4
-  flights: 24            # 4 identify the unit, 20 (100 min) set its thresholds
+  flights: 22            # 2 identify the unit, 20 (100 min) set its thresholds
 
 faults:
   - kind: propeller_damage

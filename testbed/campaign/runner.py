@@ -120,6 +120,9 @@ def _calibrate(
                     raise identification_failure(u, res)
                 ident[u] = res
                 bar.update(1)
+        for u in range(k):
+            for note in ident[u].get("report", {}).get("notes", ()):
+                log(f"identification: FDI unit {u}: warning: {note}")
     span = threshold_flights(campaign)
     log(f"calibration: {k} FDI unit(s) x {len(span)} dispersed fault-free flights")
     flights: dict[int, list[CalibrationFlight]] = {u: [] for u in range(k)}

@@ -167,7 +167,7 @@ class Sequential:
     stationarity_limit: Annotated[
         float,
         Spec(gt=0, lt=1, doc="innovations whose AR coefficients sum above this drift: not tested"),
-    ] = 0.9
+    ] = 0.995
 
     def __post_init__(self) -> None:
         check_fields(self)

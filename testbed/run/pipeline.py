@@ -54,6 +54,7 @@ class RunResult:
     hypotheses: tuple[Hypothesis, ...] = ()
     failure: str | None = None  #: why the run could not be scored (divergence)
     timings: dict[str, float] = field(default_factory=dict)
+    warnings: list[str] = field(default_factory=list)  #: what the scoring could not vouch for
 
     @property
     def diverged(self) -> bool:
@@ -202,6 +203,8 @@ def calibration_for(
                 f"identification: {len(out.informed)} of {len(out.estimates)} parameters informed, "
                 f"{out.evaluations} bank evaluations"
             )
+            for note in out.notes:
+                progress(f"identification: warning: {note}")
     banks = prebuild(fdi)
     cal, first = calibrate(scenario, fdi, seeds, key=key, progress=progress)
     if progress:
@@ -263,6 +266,9 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
         sc = SequentialCalibration.from_json(cal.sequential)
         fr = flight_frames(fdi, log, policy.sequential)
         run = detect_sequential(fr, log.time, sc, fdi, policy, onset=scenario.onset)
+        long = sc.length_warning(float(log.time[-1] - log.time[0]) if len(log.time) else 0.0)
+        if long:
+            result.warnings.append(long)
         result.detection, result.residuals, result.ratios, result.alarms = (
             run.detection,
             run.residuals,
@@ -337,6 +343,8 @@ def run_scenario(
     }
     if progress:
         progress(f"residuals, detection and isolation: {t4 - t3:.2f} s")
+        for w in result.warnings:
+            progress(f"warning: {w}")
     return result
 
 

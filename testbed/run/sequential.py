@@ -143,6 +143,17 @@ class SequentialCalibration:
     warnings: tuple[str, ...]
     peak: dict[str, float]  #: residual -> largest fault-free statistic seen in calibration
     rate_interval: tuple[float, float] = (0.0, math.inf)  #: 95 % interval of the bank's rate [1/h]
+    flight_s: float = math.inf  #: longest calibration flight [s]: the rule of exclusion holds that long
+
+    def length_warning(self, duration: float) -> str | None:
+        """A warning when a flight outlasts the calibration flights (a residual the
+        stationarity rule kept may still drift beyond what they showed)."""
+        if math.isfinite(self.flight_s) and duration > 1.05 * self.flight_s:
+            return (
+                f"the flight lasts {duration:.0f} s, longer than the calibration flights ({self.flight_s:.0f} s): "
+                "the exclusion of drifting residuals and the false-alarm rate were shown only that long"
+            )
+        return None
 
     def to_json(self) -> dict[str, Any]:
         d = asdict(self)
@@ -150,6 +161,7 @@ class SequentialCalibration:
         d["tracker"]["ar"] = {n: m.to_json() for n, m in self.tracker.ar.items()}
         d["warnings"] = list(self.warnings)
         d["rate_interval"] = [v if math.isfinite(v) else "inf" for v in self.rate_interval]
+        d["flight_s"] = self.flight_s if math.isfinite(self.flight_s) else "inf"
         return d
 
     @classmethod
@@ -173,6 +185,7 @@ class SequentialCalibration:
             warnings=tuple(d["warnings"]),
             peak=dict(d["peak"]),
             rate_interval=tuple(float(v) for v in d.get("rate_interval", (0.0, math.inf))),  # type: ignore[arg-type]
+            flight_s=float(d.get("flight_s", math.inf)),
         )
 
 
@@ -265,6 +278,7 @@ def calibrate_sequential(
         warnings=th.warnings,
         peak=peak,
         rate_interval=th.rate_interval,
+        flight_s=max(float(f.time[-1] - f.time[0]) for f in fr if len(f.time)),
     )
 
 
