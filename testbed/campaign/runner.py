@@ -121,8 +121,8 @@ def _calibrate(
                 ident[u] = res
                 bar.update(1)
         for u in range(k):
-            for note in ident[u].get("report", {}).get("notes", ()):
-                log(f"identification: FDI unit {u}: warning: {note}")
+            for remark in ident[u].get("report", {}).get("notes", ()):
+                log(f"identification: FDI unit {u}: warning: {remark}")
     span = threshold_flights(campaign)
     log(f"calibration: {k} FDI unit(s) x {len(span)} dispersed fault-free flights")
     flights: dict[int, list[CalibrationFlight]] = {u: [] for u in range(k)}
@@ -137,7 +137,9 @@ def _calibrate(
     for u in range(k):
         flights[u].sort(key=lambda f: f.index)
         pooled.append(
-            pooled_calibration(campaign, flights[u], key=f"{key}-unit{u}", unit=u, identification=ident.get(u))
+            pooled_calibration(
+                campaign, flights[u], key=f"{key}-unit{u}", unit=u, identification=ident.get(u)
+            )
         )
         for w in pooled[-1].sequential.get("warnings", ()):
             log(f"calibration: FDI unit {u}: warning: {w}")

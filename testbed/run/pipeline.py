@@ -203,8 +203,8 @@ def calibration_for(
                 f"identification: {len(out.informed)} of {len(out.estimates)} parameters informed, "
                 f"{out.evaluations} bank evaluations"
             )
-            for note in out.notes:
-                progress(f"identification: warning: {note}")
+            for remark in out.notes:
+                progress(f"identification: warning: {remark}")
     banks = prebuild(fdi)
     cal, first = calibrate(scenario, fdi, seeds, key=key, progress=progress)
     if progress:

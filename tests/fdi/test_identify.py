@@ -188,7 +188,9 @@ def test_a_segment_holding_a_fault_is_named_in_the_notes(lag) -> None:
     prior = {"K": 0.2, "T": 0.1}
     ok = identify(lag, clean[:2], prior_std=prior, held_out=clean[2:], skip=2.0, decimate=5)
     assert not [n for n in ok.notes if "hold a fault" in n]
-    bad = identify(lag, [clean[0], faulty, clean[1]], prior_std=prior, held_out=[clean[2], faulty], skip=2.0, decimate=5)
+    bad = identify(
+        lag, [clean[0], faulty, clean[1]], prior_std=prior, held_out=[clean[2], faulty], skip=2.0, decimate=5
+    )
     flagged = [n for n in bad.notes if "hold a fault" in n]
     assert any(n.startswith("fit segment 1:") for n in flagged), bad.notes
     assert any(n.startswith("held-out segment 1:") for n in flagged), bad.notes
