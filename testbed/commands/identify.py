@@ -1,0 +1,169 @@
+"""``testbed identify SCENARIO LOG [LOG ...]``: identify a scenario's FDI unit on flight logs.
+
+The unit is the one ``testbed run`` builds for the scenario (its model, binding, bank and
+parameter draw); its parameters are identified on the fault-free logs given
+(:func:`testbed.run.sequential.identify_unit`, after :func:`fdi.identify.identify`), with the
+scenario's ``fdi.parameter_error`` as the prior and its ``fdi.identify`` settings. Logs are
+tables indexed by time: ``flight.parquet`` from ``testbed fly --out``, or CSV/Parquet files
+with a time column ``t`` (or ``time``) [s] and one column per bound channel.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from fdi.errors import did_you_mean
+from testbed.errors import ScenarioError
+
+
+class TableLog:
+    """A flight log read from a table: ``time`` and channels by name (what the binding reads)."""
+
+    def __init__(self, path: Path, time: np.ndarray, columns: dict[str, np.ndarray]) -> None:
+        self.path = path
+        self.time = time
+        self._columns = columns
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self._columns[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._columns
+
+    @property
+    def channels(self) -> list[str]:
+        return list(self._columns)
+
+
+def read_table_log(path: Path) -> TableLog:
+    """A CSV or Parquet flight log (time column ``t`` or ``time``, in seconds, increasing).
+
+    Raises
+    ------
+    ScenarioError
+        Missing or unreadable file, no time column, a time that does not increase.
+    """
+    import pandas as pd
+
+    if not path.is_file():
+        raise ScenarioError(f"{path}: no such log file")
+    try:
+        df = pd.read_parquet(path) if path.suffix.lower() in (".parquet", ".pq") else pd.read_csv(path)
+    except Exception as exc:  # pandas and pyarrow raise many kinds; all mean "not a table"
+        raise ScenarioError(f"{path}: not a readable CSV or Parquet table ({type(exc).__name__})") from None
+    if df.index.name in ("t", "time"):
+        df = df.reset_index()
+    col = next((c for c in ("t", "time") if c in df.columns), None)
+    if col is None:
+        raise ScenarioError(
+            f"{path}: no time column 't' or 'time' [s]{did_you_mean('time', [str(c) for c in df.columns])}"
+        )
+    t = np.asarray(df[col], dtype=float)
+    if len(t) < 2 or not np.all(np.diff(t) > 0):
+        raise ScenarioError(f"{path}: column '{col}' must be at least two increasing times [s]")
+    cols = {
+        str(c): np.asarray(df[c], dtype=float) for c in df.columns if c != col and df[c].dtype.kind in "fiub"
+    }
+    return TableLog(path, t, cols)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "identify",
+        help="identify a scenario's FDI unit on fault-free flight logs",
+        description="Identify the parameters of the FDI unit that 'testbed run' builds for a scenario on "
+        "fault-free flight logs (regularised nonlinear least squares on the residuals, the scenario's "
+        "fdi.parameter_error as the prior); print each parameter's estimate, standard deviation and "
+        "whether the data inform it, and the residual spread on held-out logs.",
+    )
+    p.add_argument("scenario", type=Path, help="scenario YAML file (model, binding, prior, fdi.identify)")
+    p.add_argument("logs", nargs="+", type=Path, help="fault-free logs to fit (CSV or Parquet)")
+    p.add_argument(
+        "--held-out",
+        nargs="+",
+        type=Path,
+        default=[],
+        metavar="LOG",
+        help="logs to report the spread on (default: none)",
+    )
+    p.add_argument("--out", type=Path, default=None, metavar="FILE", help="write the identification as JSON")
+    p.add_argument("--json", action="store_true", help="print the identification as JSON instead of a table")
+    p.set_defaults(func=run)
+
+
+def _check_channels(log: TableLog, fdi: Any) -> None:
+    mapping = fdi.binding.mapping
+    for var in fdi.bank.inputs:
+        channel = mapping.get(var, var)
+        if channel not in log:
+            raise ScenarioError(
+                f"{log.path}: no column '{channel}' (bound to the model's '{var}' by "
+                f"{fdi.declared.source}){did_you_mean(channel, log.channels)}"
+            )
+
+
+def run(args: argparse.Namespace) -> int:
+    from testbed.config import Identify, load_scenario
+    from testbed.run.bank import build_fdi, seed_streams
+    from testbed.run.sequential import identify_unit
+
+    scenario = load_scenario(args.scenario)
+    if scenario.fdi.parameter_error <= 0:
+        raise ScenarioError(
+            f"{args.scenario}: fdi.parameter_error is 0: the unit has no prior uncertainty to identify"
+        )
+    fit = [read_table_log(p) for p in args.logs]
+    held = [read_table_log(p) for p in args.held_out]
+    streams = seed_streams(scenario.seed, scenario.fdi.thresholds.calibration_flights)
+    fdi = build_fdi(scenario, seed=streams["parameters"])
+    for log in (*fit, *held):
+        _check_channels(log, fdi)
+    cfg = scenario.fdi.identify or Identify()
+    _, out = identify_unit(fdi, fit, scenario, cfg, held_out=held)
+    report = {"scenario": str(args.scenario), "logs": [str(p) for p in args.logs], **out.to_dict()}
+    if args.out is not None:
+        args.out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = args.out.with_name(f".{args.out.name}.tmp{os.getpid()}")
+        tmp.write_text(json.dumps(_finite(report), indent=1, allow_nan=False) + "\n", encoding="utf-8")
+        os.replace(tmp, args.out)
+    if args.json:
+        print(json.dumps(_finite(report), indent=1, allow_nan=False))
+        return 0
+    print(
+        f"identification of {scenario.name}'s FDI unit on {len(fit)} log(s): cost {out.cost_before:.6g} -> {out.cost_after:.6g}"
+    )
+    print(f"{'parameter':<16} {'prior':>12} {'estimate':>12} {'std':>10}  informed")
+    for name, e in out.estimates.items():
+        print(
+            f"{name:<16} {e.prior:>12.6g} {e.estimate:>12.6g} {e.std:>10.3g}  {'yes' if e.informed else 'no (prior kept)'}"
+        )
+    ratio = out.spread_ratio()
+    if ratio:
+        vals = np.array([v for v in ratio.values() if math.isfinite(v)])
+        print(
+            f"held-out residual RMS, after over before: median {np.median(vals):.3f}, "
+            f"{int(np.sum(vals < 1))} of {len(vals)} residuals improved"
+        )
+    for note in out.notes:
+        print(f"note: {note}")
+    if args.out is not None:
+        print(f"identification: {args.out}")
+    return 0
+
+
+def _finite(x: Any) -> Any:
+    """JSON-ready: a non-finite number becomes null."""
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_finite(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
