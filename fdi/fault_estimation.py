@@ -1,0 +1,447 @@
+"""Fault estimation per single-fault hypothesis, and the ranking that isolates.
+
+A residual bank detects a fault; which component it is follows from *how well* each
+structurally consistent hypothesis explains the residuals once its fault parameter is fitted.
+Each hypothesis ``h`` is one scalar fault parameter ``theta`` entering the bank
+(:class:`FaultModel`):
+
+* ``bias``: the measured signals carry ``theta``; the bank sees ``y - theta`` from ``onset``;
+* ``gain``: the measured signals are ``(1 + theta)`` times the truth; the bank sees
+  ``y / (1 + theta)`` from ``onset``;
+* ``scale``: bank parameters are ``p (1 + sign theta)`` (``sign = -1``: a loss fraction, such
+  as blade damage on C_T and C_P; ``+1``: a relative increase, such as a winding resistance).
+  The compiled kernel takes its parameters per run, so they change over the whole evaluated
+  stretch; only the fit window counts;
+* ``constant``: an input stuck at ``theta`` from ``onset`` (a jammed surface).
+
+With residual ``i`` tared by its mean ``c_i`` over a reference window before ``onset`` (the
+healthy bank: turn-on biases and parameter offsets removed) and weighted by its noise level
+``sigma_i`` and integrated autocorrelation time ``tau_i`` (samples per independent sample),
+the fit minimises over the post-alarm window
+
+    J_h(theta) = sum_i sum_k (r_ik(theta) - c_i)^2 / (sigma_i^2 tau_i)
+
+by Gauss-Newton with a secant derivative (a scalar, so each iteration is one bank run). For
+Gaussian residuals ``J_h(theta0) - J_h(theta_hat)`` is the generalised likelihood ratio
+statistic of ``h`` against the fault-free model (Basseville & Nikiforov 1993, Sec. 4.2), and
+since every hypothesis has one parameter, ranking by ``J_h(theta_hat)`` is ranking by AIC or
+BIC alike. The margin of the best hypothesis over the next, ``J_2 - J_1``, is twice the log
+likelihood ratio between them; :func:`verdict` names the best one when the margin passes a
+level (calibrated elsewhere, on fault-free and emulated data), and otherwise the ambiguity
+set of every hypothesis within the level of the best.
+
+The interval is the Gauss-Newton standard deviation ``(g' W g)^{-1/2}`` (``g``: the derivative
+of the weighted residuals), inflated by the reduced chi-square when the fit leaves more than
+noise (Ljung 1999, Sec. 9.2). The estimate *settles* at the first window end after which the
+estimate on every longer window stays within that interval.
+
+References
+----------
+M. Basseville and I. Nikiforov, *Detection of Abrupt Changes: Theory and Application*,
+Prentice Hall, 1993 (generalised likelihood ratio).
+L. Ljung, *System Identification: Theory for the User*, 2nd ed., Prentice Hall, 1999.
+H. Akaike, "A new look at the statistical model identification", IEEE Trans. Automatic
+Control 19(6), 1974.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+
+from .errors import AnalysisError, did_you_mean
+
+FaultKind = Literal["bias", "gain", "scale", "constant"]
+KINDS: tuple[str, ...] = ("bias", "gain", "scale", "constant")
+
+#: Interval half-width in standard deviations (about 95 %).
+Z95 = 1.96
+
+
+@dataclass(frozen=True)
+class FaultModel:
+    """How hypothesis ``hypothesis`` enters the bank: one scalar fault parameter.
+
+    ``targets`` are bank inputs (``bias``, ``gain``, ``constant``) or bank parameter names or
+    glob patterns (``scale``). ``step`` is the typical size of the parameter (the first
+    secant step); ``bounds`` the physically possible range; ``sign`` the direction of a
+    ``scale`` (``-1``: loss, ``+1``: increase).
+    """
+
+    hypothesis: str
+    kind: FaultKind
+    targets: tuple[str, ...]
+    step: float
+    label: str = ""
+    sign: float = 1.0
+    bounds: tuple[float, float] = (-math.inf, math.inf)
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise AnalysisError(
+                f"fault model of '{self.hypothesis}': unknown kind '{self.kind}'{did_you_mean(self.kind, KINDS)}"
+            )
+        if not self.targets:
+            raise AnalysisError(f"fault model of '{self.hypothesis}': no target")
+        if not self.step > 0:
+            raise AnalysisError(f"fault model of '{self.hypothesis}': step must be > 0, not {self.step}")
+
+    @property
+    def nominal(self) -> float:
+        """The parameter of the fault-free bank (NaN: a stuck input starts where the input is)."""
+        return math.nan if self.kind == "constant" else 0.0
+
+    def resolve(self, bank: Any) -> tuple[str, ...]:
+        """The bank inputs or parameters this model changes.
+
+        Raises
+        ------
+        AnalysisError
+            A target the bank cannot express (not an input, or no parameter of its kernel).
+        """
+        if self.kind == "scale":
+            used = set(bank.program.parameters) if hasattr(bank, "program") else set(bank.parameters)
+            out: list[str] = []
+            for pattern in self.targets:
+                hit = [p for p in fnmatch.filter(sorted(bank.parameters), pattern) if p in used]
+                if not hit:
+                    raise AnalysisError(
+                        f"hypothesis '{self.hypothesis}': the bank has no parameter '{pattern}' to "
+                        f"estimate{did_you_mean(pattern, sorted(used))}"
+                    )
+                out.extend(hit)
+            return tuple(dict.fromkeys(out))
+        missing = [v for v in self.targets if v not in bank.inputs]
+        if missing:
+            raise AnalysisError(
+                f"hypothesis '{self.hypothesis}': '{missing[0]}' is not an input of the bank"
+                f"{did_you_mean(missing[0], bank.inputs)}"
+            )
+        return self.targets
+
+
+@dataclass(frozen=True)
+class NoiseLevel:
+    """A residual's noise: standard deviation and integrated autocorrelation time [samples]."""
+
+    std: float
+    tau: float = 1.0
+
+
+@dataclass(frozen=True)
+class FaultEstimate:
+    """One hypothesis's fitted fault parameter and how well it explains the residuals."""
+
+    hypothesis: str
+    kind: str
+    label: str
+    value: float
+    std: float  #: interval: value +- Z95 std
+    cost: float  #: J_h at the estimate
+    glr: float  #: J_h(theta0) - J_h(theta_hat): the GLR statistic against no fault
+    settled: float | None  #: window end [s] from which the estimate stays in its interval
+    iterations: int
+    at_bound: bool = False
+
+    @property
+    def half_width(self) -> float:
+        return Z95 * self.std
+
+    def text(self, digits: int = 3) -> str:
+        """``"blade damage 0.22 +- 0.04"``."""
+        return f"{self.label or self.kind} {self.value:.{digits}g} ± {self.half_width:.2g}"
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "hypothesis": self.hypothesis,
+            "kind": self.kind,
+            "label": self.label,
+            "value": _f(self.value),
+            "std": _f(self.std),
+            "interval": [_f(self.value - self.half_width), _f(self.value + self.half_width)],
+            "cost": _f(self.cost),
+            "glr": _f(self.glr),
+            "settled_s": self.settled,
+            "iterations": self.iterations,
+            "at_bound": self.at_bound,
+            "text": self.text(),
+        }
+
+
+def _f(x: float, nd: int = 6) -> float | None:
+    return None if not math.isfinite(x) else float(f"{x:.{nd}g}")
+
+
+@dataclass(frozen=True)
+class Ranking:
+    """Every estimated hypothesis, best (lowest cost) first."""
+
+    estimates: tuple[FaultEstimate, ...]
+    cost0: float  #: J with no fault
+    samples: int  #: fitted samples (after decimation)
+    residuals: tuple[str, ...]  #: the residuals in the fit
+
+    def margin(self) -> float:
+        """J of the second best minus J of the best (inf with a single hypothesis)."""
+        if len(self.estimates) < 2:
+            return math.inf if self.estimates else 0.0
+        return self.estimates[1].cost - self.estimates[0].cost
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """The isolation verdict of a ranking at a margin level."""
+
+    best: str | None
+    unique: bool
+    candidates: tuple[str, ...]  #: the best alone, or the ambiguity set
+    margins: dict[str, float] = field(default_factory=dict)  #: hypothesis -> J_h - J_best
+    level: float = 0.0
+
+
+def verdict(ranking: Ranking, level: float) -> Verdict:
+    """The best hypothesis when its margin over the next reaches ``level``; otherwise every
+    hypothesis within ``level`` of the best (the ambiguity set)."""
+    if not ranking.estimates:
+        return Verdict(None, False, (), {}, level)
+    best = ranking.estimates[0]
+    margins = {e.hypothesis: e.cost - best.cost for e in ranking.estimates}
+    if ranking.margin() >= level:
+        return Verdict(best.hypothesis, True, (best.hypothesis,), margins, level)
+    cand = tuple(e.hypothesis for e in ranking.estimates if margins[e.hypothesis] < level)
+    return Verdict(best.hypothesis, False, cand, margins, level)
+
+
+def _wrap(x: np.ndarray) -> np.ndarray:
+    return np.angle(np.exp(1j * x))
+
+
+class FaultFit:
+    """The post-alarm problem of one flight, shared by every hypothesis.
+
+    Parameters
+    ----------
+    bank
+        A :class:`~fdi.numeric.ResidualBank` (the fault-free FDI unit).
+    time, signals
+        The flight's time [s] and the bank's known signals.
+    onset
+        Where a hypothesis's fault starts (signal faults) and the reference window ends [s].
+    window
+        ``(start, end)`` of the fit [s]; the bank is evaluated up to ``end``.
+    reference
+        Length [s] of the reference window before ``onset`` (the residuals' tare).
+    noise
+        Residual -> :class:`NoiseLevel`; residuals without one (or with a zero or non-finite
+        standard deviation) are left out of the fit.
+    wrap
+        Residuals that are differences of angles.
+    decimate
+        Fit every ``decimate``-th sample (the bank still runs at full rate).
+    """
+
+    def __init__(
+        self,
+        bank: Any,
+        time: np.ndarray,
+        signals: Mapping[str, np.ndarray],
+        *,
+        onset: float,
+        window: tuple[float, float],
+        reference: float,
+        noise: Mapping[str, NoiseLevel],
+        wrap: Sequence[str] = (),
+        decimate: int = 5,
+    ) -> None:
+        t = np.asarray(time, dtype=float)
+        start, end = window
+        if not (start < end):
+            raise AnalysisError(f"fault estimation: empty window [{start}, {end}]")
+        keep = t <= end
+        self.bank = bank
+        self.time = t[keep]
+        self.signals = {k: np.asarray(v, dtype=float)[keep] for k, v in signals.items() if k in bank.inputs}
+        self.onset = float(onset)
+        self.after = self.time >= self.onset
+        ref = (self.time >= onset - reference) & (self.time < onset)
+        fit = np.flatnonzero(self.time >= start)[:: max(1, int(decimate))]
+        if not ref.any() or not len(fit):
+            raise AnalysisError(
+                f"fault estimation: no samples in the reference window [{onset - reference:g}, {onset:g}) "
+                f"or the fit window [{start:g}, {end:g}]"
+            )
+        self.fit_index = fit
+        self.wrap = frozenset(wrap)
+        self.evaluations = 0
+        base = self._raw(bank, self.signals)
+        self.names: list[str] = []
+        offsets, weights, share = [], [], []
+        for n in bank.names:
+            lv = noise.get(n)
+            if lv is None or not (math.isfinite(lv.std) and lv.std > 0):
+                continue
+            x = base[n]
+            c = x[ref]
+            c = c[np.isfinite(c)]
+            if len(c) == 0 or not np.isfinite(x[fit]).all():
+                continue
+            self.names.append(n)
+            offsets.append(float(np.angle(np.mean(np.exp(1j * c)))) if n in self.wrap else float(np.mean(c)))
+            # a decimated sample stands for `decimate` samples; tau of them make one independent one
+            share.append(min(1.0, max(1, int(decimate)) / max(1.0, lv.tau)))
+            weights.append(math.sqrt(share[-1]) / lv.std)
+        if not self.names:
+            raise AnalysisError("fault estimation: no residual with a noise level is finite in the window")
+        self.offsets = np.array(offsets)
+        self.weights = np.array(weights)
+        self.base = self.vector(base)
+        self.cost0 = float(self.base @ self.base)
+        #: independent samples in the fit
+        self.effective = float(len(fit) * sum(share))
+        k0 = int(np.argmax(self.after)) if self.after.any() else len(self.time) - 1
+        self.k0 = k0
+
+    def _raw(self, bank: Any, signals: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+        self.evaluations += 1
+        res = bank.run(self.time, signals)
+        return {n: np.asarray(res.residuals[n], dtype=float) for n in bank.names}
+
+    def vector(self, raw: Mapping[str, np.ndarray]) -> np.ndarray:
+        """Weighted, tared residuals of the fit window, residual-major."""
+        rows = []
+        for n, c, w in zip(self.names, self.offsets, self.weights, strict=True):
+            x = raw[n][self.fit_index] - c
+            if n in self.wrap:
+                x = _wrap(x)
+            rows.append(w * x)
+        return np.concatenate(rows)
+
+    def evaluate(self, model: FaultModel, targets: tuple[str, ...], theta: float) -> np.ndarray:
+        """The weighted residual vector with ``model``'s parameter at ``theta``; samples the
+        hypothesis makes non-finite keep their fault-free value (no credit for them)."""
+        bank, sig = self.bank, self.signals
+        if model.kind == "scale":
+            factor = 1.0 + model.sign * theta
+            bank = bank.with_parameters({p: bank.parameters[p] * factor for p in targets})
+        else:
+            sig = dict(sig)
+            for v in targets:
+                x = sig[v]
+                if model.kind == "bias":
+                    sig[v] = np.where(self.after, x - theta, x)
+                elif model.kind == "gain":
+                    sig[v] = np.where(self.after, x / (1.0 + theta), x)
+                else:
+                    sig[v] = np.where(self.after, theta, x)
+        e = self.vector(self._raw(bank, sig))
+        return np.where(np.isfinite(e), e, self.base)
+
+    def estimate(self, model: FaultModel, *, iterations: int = 6) -> FaultEstimate:
+        """Fit ``model``'s parameter (Gauss-Newton with a secant derivative, bounded)."""
+        targets = model.resolve(self.bank)
+        lo, hi = model.bounds
+        if model.kind == "constant":
+            theta0 = float(np.mean([self.signals[v][self.k0] for v in targets]))
+            e0 = self.evaluate(model, targets, theta0)
+        else:
+            theta0, e0 = 0.0, self.base
+        h = model.step
+        theta1 = float(np.clip(theta0 + h, lo, hi))
+        if theta1 == theta0:
+            theta1 = float(np.clip(theta0 - h, lo, hi))
+        e1 = self.evaluate(model, targets, theta1)
+        g = (e1 - e0) / (theta1 - theta0)
+        best_t, best_e = (theta0, e0) if e0 @ e0 <= e1 @ e1 else (theta1, e1)
+        prev_t, prev_e = theta1, e1
+        its = 1
+        for _ in range(iterations):
+            gg = float(g @ g)
+            if not gg > 0:
+                break
+            step = -float(g @ best_e) / gg
+            trial = float(np.clip(best_t + step, lo, hi))
+            if abs(trial - best_t) < 1e-6 * h:
+                break
+            et = self.evaluate(model, targets, trial)
+            its += 1
+            # secant through the two nearest points
+            g = (et - prev_e) / (trial - prev_t) if trial != prev_t else g
+            prev_t, prev_e = trial, et
+            if et @ et < best_e @ best_e:
+                converged = abs(trial - best_t) < 1e-3 * h
+                best_t, best_e = trial, et
+                if converged:
+                    break
+            else:
+                # overshoot: halve towards the best point once
+                mid = 0.5 * (best_t + trial)
+                em = self.evaluate(model, targets, mid)
+                its += 1
+                if em @ em < best_e @ best_e:
+                    g = (em - best_e) / (mid - best_t) if mid != best_t else g
+                    best_t, best_e = mid, em
+                else:
+                    break
+        cost = float(best_e @ best_e)
+        gg = float(g @ g)
+        chi = cost / max(1.0, self.effective - 1.0)  # reduced chi-square, one parameter
+        std = math.sqrt(max(1.0, chi) / gg) if gg > 0 else math.inf
+        settled = self._settled(g, best_e, best_t, std)
+        cost_free = self.cost0 if model.kind != "constant" else float(e0 @ e0)
+        return FaultEstimate(
+            hypothesis=model.hypothesis,
+            kind=model.kind,
+            label=model.label,
+            value=best_t,
+            std=std,
+            cost=cost,
+            glr=max(0.0, min(self.cost0, cost_free) - cost),
+            settled=settled,
+            iterations=its,
+            at_bound=bool(best_t <= lo or best_t >= hi),
+        )
+
+    def _settled(self, g: np.ndarray, e: np.ndarray, theta: float, std: float) -> float | None:
+        """First window end after which the one-step estimate on every longer window stays
+        within ``Z95 std`` of ``theta``."""
+        m = len(self.fit_index)
+        G = g.reshape(len(self.names), m)
+        E = e.reshape(len(self.names), m)
+        num = np.cumsum((G * E).sum(axis=0))
+        den = np.cumsum((G * G).sum(axis=0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            est = theta - num / den
+        inside = np.isfinite(est) & (np.abs(est - theta) <= Z95 * std)
+        if not inside[-1]:
+            return None
+        out = np.flatnonzero(~inside)
+        k = int(out[-1]) + 1 if len(out) else 0
+        return float(self.time[self.fit_index[min(k, m - 1)]])
+
+    def rank(self, models: Sequence[FaultModel], *, iterations: int = 6) -> Ranking:
+        """Estimate every model; a hypothesis with several models keeps its best fit."""
+        best: dict[str, FaultEstimate] = {}
+        for m in models:
+            est = self.estimate(m, iterations=iterations)
+            if m.hypothesis not in best or est.cost < best[m.hypothesis].cost:
+                best[m.hypothesis] = est
+        ordered = tuple(sorted(best.values(), key=lambda e: (e.cost, e.hypothesis)))
+        return Ranking(ordered, self.cost0, len(self.fit_index), tuple(self.names))
+
+
+__all__ = [
+    "KINDS",
+    "Z95",
+    "FaultEstimate",
+    "FaultFit",
+    "FaultModel",
+    "NoiseLevel",
+    "Ranking",
+    "Verdict",
+    "verdict",
+]

@@ -1,0 +1,93 @@
+"""Fault estimation per hypothesis on data simulated from the textbook DC motor."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fdi.errors import AnalysisError
+from fdi.fault_estimation import FaultFit, FaultModel, NoiseLevel, verdict
+from fdi.identify import autocorrelation_time
+from fdi.mso import mso_sets
+from fdi.numeric import ResidualBank
+from fdi.resgen import residual_generators
+
+from .numeric.simulate import dc_motor as simulate_motor
+
+ONSET = 15.0
+
+
+@pytest.fixture(scope="module")
+def motor(dc_motor):
+    gens = [g for s in mso_sets(dc_motor) for g in residual_generators(dc_motor, s) if g.valid]
+    bank = ResidualBank(dc_motor, gens, initial={"I": 1.0, "w": 50.0})
+    t, clean = simulate_motor(dc_motor.symbolic.parameters, t_end=30.0)
+    rng = np.random.default_rng(11)
+    sig = {
+        k: v if k == "V" else v + (0.01 * np.std(v) + 1e-3) * rng.standard_normal(len(t))
+        for k, v in clean.items()
+    }
+    healthy = bank.run(t, sig)
+    live = t > 5.0
+    noise = {
+        n: NoiseLevel(float(np.std(healthy[n][live])), autocorrelation_time(healthy[n][live]))
+        for n in bank.names
+    }
+    return bank, t, sig, noise
+
+
+def _models(sig):
+    out = [
+        FaultModel(
+            f"sensor:{y}", kind, (y,), 0.05 if kind == "gain" else 0.1 * float(np.std(sig[y])), label=kind
+        )
+        for y in ("yi", "yw", "yT")
+        for kind in ("bias", "gain")
+    ]
+    return [*out, FaultModel("winding", "scale", ("R",), 0.1, label="R increase")]
+
+
+@pytest.mark.parametrize(
+    ("channel", "kind", "size"),
+    [("yi", "bias", 0.2), ("yT", "gain", 0.1), ("yw", "bias", -2.0)],
+)
+def test_estimation_recovers_an_injected_sensor_fault_and_ranks_it_first(motor, channel, kind, size) -> None:
+    bank, t, sig, noise = motor
+    y = sig[channel]
+    faulty = dict(sig)
+    faulty[channel] = np.where(t >= ONSET, y + size if kind == "bias" else y * (1.0 + size), y)
+    fit = FaultFit(bank, t, faulty, onset=ONSET, window=(ONSET + 0.5, 25.0), reference=5.0, noise=noise)
+    ranking = fit.rank(_models(sig))
+    best = ranking.estimates[0]
+    assert best.hypothesis == f"sensor:{channel}" and best.kind == kind
+    assert abs(best.value - size) <= max(4 * best.std, 0.01 * abs(size))
+    assert abs(best.value - size) < 0.02 * abs(size)  # and tight in absolute terms
+    assert best.glr > 0 and best.settled is not None and ONSET < best.settled <= 25.0
+    v = verdict(ranking, level=25.0)
+    assert v.unique and v.candidates == (f"sensor:{channel}",)
+    assert ranking.margin() > 25.0
+
+
+def test_no_fault_leaves_every_estimate_near_zero_and_the_verdict_ambiguous(motor) -> None:
+    bank, t, sig, noise = motor
+    fit = FaultFit(bank, t, sig, onset=ONSET, window=(ONSET + 0.5, 25.0), reference=5.0, noise=noise)
+    ranking = fit.rank(_models(sig))
+    for e in ranking.estimates:
+        assert abs(e.value) <= 5 * e.std + 1e-3, e
+    # fault-free data give no hypothesis a decisive margin
+    assert ranking.margin() < 25.0
+    v = verdict(ranking, level=25.0)
+    assert not v.unique and len(v.candidates) >= 2
+
+
+def test_a_parameter_the_bank_cannot_express_is_a_clear_error(motor) -> None:
+    bank, t, sig, noise = motor
+    fit = FaultFit(bank, t, sig, onset=ONSET, window=(ONSET + 0.5, 25.0), reference=5.0, noise=noise)
+    with pytest.raises(AnalysisError, match=r"no parameter 'Rm'.*did you mean 'R'"):
+        fit.estimate(FaultModel("winding", "scale", ("Rm",), 0.1))
+    with pytest.raises(AnalysisError, match="'yx' is not an input of the bank"):
+        fit.estimate(FaultModel("sensor:yx", "bias", ("yx",), 0.1))
+    with pytest.raises(AnalysisError, match="unknown kind 'offset'"):
+        FaultModel("s", "offset", ("yi",), 0.1)  # type: ignore[arg-type]
+    with pytest.raises(AnalysisError, match="empty window"):
+        FaultFit(bank, t, sig, onset=ONSET, window=(25.0, 20.0), reference=5.0, noise=noise)
