@@ -243,6 +243,10 @@ class FaultFit:
         Residuals that are differences of angles.
     decimate
         Fit every ``decimate``-th sample (the bank still runs at full rate).
+    tare
+        Residual -> its samples (on ``time``) to take the reference means from, instead of
+        this bank's: for data whose fault was emulated in the bank parameters, which apply
+        before the onset too.
     """
 
     def __init__(
@@ -257,6 +261,7 @@ class FaultFit:
         noise: Mapping[str, NoiseLevel],
         wrap: Sequence[str] = (),
         decimate: int = 5,
+        tare: Mapping[str, np.ndarray] | None = None,
     ) -> None:
         t = np.asarray(time, dtype=float)
         start, end = window
@@ -286,7 +291,7 @@ class FaultFit:
             if lv is None or not (math.isfinite(lv.std) and lv.std > 0):
                 continue
             x = base[n]
-            c = x[ref]
+            c = (np.asarray(tare[n], dtype=float)[keep] if tare is not None else x)[ref]
             c = c[np.isfinite(c)]
             if len(c) == 0 or not np.isfinite(x[fit]).all():
                 continue

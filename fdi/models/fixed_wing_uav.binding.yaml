@@ -40,7 +40,9 @@ signals:
 # a bias of that sensor (about 5-10 times its noise, in the channel's unit), and the sensor's
 # turn-on bias from its datasheet (1-sigma, and the correlation time of a slowly wandering
 # one): the FDI unit estimates each flight's biases online (testbed.run.compensation). A fault
-# of the sensor is the hypothesis "sensor:<channel>".
+# of the sensor is the hypothesis "sensor:<channel>"; isolation estimates its bias (a term on
+# the reading, in the channel's unit) and, where `estimate` lists it, its relative gain error
+# (testbed.run.estimation).
 sensors:
   a_m_x: {equation: s1, fault_size: 0.5, bias_std: 0.2}
   a_m_y: {equation: s2, fault_size: 0.5, bias_std: 0.2}
@@ -58,11 +60,11 @@ sensors:
   chi_gps: {equation: s14, fault_size: 0.1, bias_std: 0.0006}
   P_bar: {equation: s15, fault_size: 100.0, bias_std: 30.0, bias_tau: 600.0}
   T_m: {equation: s16, fault_size: 2.0, bias_std: 0.5}
-  Pt_m: {equation: s17, fault_size: 20.0, bias_std: 2.0}
+  Pt_m: {equation: s17, fault_size: 20.0, bias_std: 2.0, estimate: [bias, gain]}
   alpha_m: {equation: s18, fault_size: 0.05, bias_std: 0.008726646259971648}
   beta_m: {equation: s19, fault_size: 0.05, bias_std: 0.008726646259971648}
-  V_mot_m: {equation: s20, fault_size: 0.5, bias_std: 0.126}
-  I_mot_m: {equation: s21, fault_size: 1.0, bias_std: 0.4}
+  V_mot_m: {equation: s20, fault_size: 0.5, bias_std: 0.126, estimate: [bias, gain]}
+  I_mot_m: {equation: s21, fault_size: 1.0, bias_std: 0.4, estimate: [bias, gain]}
   n_m: {equation: s22, fault_size: 2.0, bias_std: 0.1}
 
 # Physical components: the model equations a fault of the component violates, the truth
@@ -70,6 +72,9 @@ sensors:
 # flight (numerical fault sensitivity, testbed.run.sensitivity):
 #   parameters: FDI parameter (glob) -> factor, the model mismatch of a reference fault;
 #   jam: the input variable whose surface sticks at the start of detection.
+# estimate: the fault parameter isolation fits after an alarm (testbed.run.estimation), in the
+# unit of the truth fault's magnitude: FDI parameters scaled by 1 - x (effect: loss) or 1 + x
+# (effect: increase), or an input stuck at the constant x; size is its typical size.
 # one_way: the fault has a single physical sign (damage lowers C_T and C_P, a winding
 # resistance rises); biases and jams may have either sign.
 components:
@@ -78,11 +83,13 @@ components:
     equations: [c93, c95]
     faults: {propeller_damage: [propeller]}
     emulate: {parameters: {"C_T_*": 1.25, "C_P_*": 1.25}, one_way: true}   # 1 / (1 - 0.2): 20 % damage
+    estimate: {label: blade damage, parameters: ["C_T_*", "C_P_*"], effect: loss, size: 0.1, range: [-0.5, 0.95]}
   motor:
     # E_i = V_mot - I_mot R_m
     equations: [c99]
     faults: {motor_resistance: [motor]}
     emulate: {parameters: {R_m: 0.5}, one_way: true}                       # the winding resistance doubled
+    estimate: {label: winding resistance increase, parameters: [R_m], effect: increase, size: 0.5, range: [-0.9, 20.0]}
   battery/ESC:
     # V_mot = delta_t (V_bat - delta_t I_mot (R_bat + R_s)); V_bat is unknown, so c103 is
     # structurally undetectable (the paper's result)
@@ -92,14 +99,17 @@ components:
     equations: [c117]                      # delta_a = delta_a_inp
     faults: {surface_stuck: [aileron], surface_loss: [aileron]}
     emulate: {jam: delta_a_inp}
+    estimate: {label: "stuck aileron [rad]", input: delta_a_inp, size: 0.02, range: [-0.6, 0.6]}
   elevator:
     equations: [c118]
     faults: {surface_stuck: [elevator], surface_loss: [elevator]}
     emulate: {jam: delta_e_inp}
+    estimate: {label: "stuck elevator [rad]", input: delta_e_inp, size: 0.02, range: [-0.6, 0.6]}
   rudder:
     equations: [c120]
     faults: {surface_stuck: [rudder], surface_loss: [rudder]}
     emulate: {jam: delta_r_inp}
+    estimate: {label: "stuck rudder [rad]", input: delta_r_inp, size: 0.02, range: [-0.6, 0.6]}
 
 # Component of every other fault-susceptible equation, by its model group.
 groups:

@@ -29,6 +29,8 @@ from testbed.errors import SimulationError
 from testbed.run import calibration as pipeline
 from testbed.run.bank import FdiSetup
 from testbed.run.calibration import Calibration, CalibrationFlight, calibrate_from, fly
+from testbed.run.estimation import calibrate_estimation
+from testbed.run.isolation import hypotheses
 from testbed.run.pipeline import with_parameters
 from testbed.run.sensitivity import emulate
 from testbed.run.sequential import identify_unit
@@ -104,17 +106,22 @@ def identification_failure(unit: int, result: dict[str, Any]) -> SimulationError
 
 def sensitivity_task(
     campaign: Campaign, unit: int, index: int, calibration: Calibration
-) -> dict[str, dict[str, float]]:
-    """Emulated fault responses on calibration flight ``index`` of ``unit`` (a worker task)."""
+) -> dict[str, Any]:
+    """Emulated fault responses and the fault-estimation block (noise levels, margin level)
+    on calibration flight ``index`` of ``unit`` (a worker task), as a single run makes them."""
     draw = campaign.calibration_draw(unit, index)
     scenario = campaign.scenario(draw)
     fdi = unit_setup(campaign, unit, calibration.parameters)
     log = fly(scenario, draw.flight_seed)
-    return emulate(fdi, log, calibration, scenario.fdi.thresholds)
+    sens = emulate(fdi, log, calibration, scenario.fdi.thresholds)
+    hyps = hypotheses(fdi.model, fdi.declared)
+    est = calibrate_estimation(fdi, log, replace(calibration, sensitivity=sens), scenario.fdi.thresholds, hyps)
+    return {"sensitivity": sens, "estimation": est}
 
 
-def with_sensitivity(cal: Calibration, sensitivity: dict[str, dict[str, float]]) -> Calibration:
-    return replace(cal, sensitivity=sensitivity)
+def with_sensitivity(cal: Calibration, task: dict[str, Any]) -> Calibration:
+    """The unit's calibration with what :func:`sensitivity_task` computed."""
+    return replace(cal, sensitivity=task["sensitivity"], estimation=task["estimation"])
 
 
 def calibration_record(

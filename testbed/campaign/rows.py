@@ -75,6 +75,12 @@ class Row:
     isolation_rule: str = ""
     isolation_time: float | None = None
     isolation_correct: bool | None = None
+    estimate_hypothesis: str | None = None  #: the best-fitting hypothesis of fault estimation
+    estimate_label: str | None = None
+    estimate: float | None = None  #: its fault parameter, in the fault kind's unit
+    estimate_std: float | None = None  #: interval: estimate +- 1.96 std
+    estimate_settled: float | None = None  #: when the estimate settled [s]
+    estimate_margin: float | None = None  #: its cost margin over the next hypothesis
     critical_pre: float | None = None  #: largest multiplier with an alarm before the onset
     critical_post: float | None = None  #: largest multiplier with an alarm from the onset on
     critical_pre_residuals: dict[str, float] = field(default_factory=dict)
@@ -169,6 +175,8 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
     score_flight(result, calibration)
     det, ratios, iso = result.detection, result.ratios, result.isolation
     assert det is not None and iso is not None
+    est = result.estimation.to_json() if result.estimation is not None else {}
+    best = est.get("best") or {}
     if policy.sequential is not None:
         pre, post = sequential_multipliers(log.time, ratios, live_from=policy.live_from, onset=scenario.onset)
     else:
@@ -205,6 +213,12 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
         isolation_correct=(
             bool(verdict["isolation"]["correct"]) if scenario.faults and det.detected else None
         ),
+        estimate_hypothesis=best.get("hypothesis"),
+        estimate_label=best.get("label"),
+        estimate=best.get("value"),
+        estimate_std=best.get("std"),
+        estimate_settled=best.get("settled_s"),
+        estimate_margin=est.get("margin"),
         critical_pre=max(pre.values(), default=0.0),
         critical_post=max(post.values(), default=0.0) if post is not None else None,
         critical_pre_residuals=pre,

@@ -22,7 +22,7 @@ from __future__ import annotations
 import fnmatch
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
@@ -57,6 +57,9 @@ class SensorEntry:
         float | None, Spec(gt=0, unit="channel unit", doc="datasheet turn-on bias, 1-sigma")
     ] = None
     bias_tau: Annotated[float | None, Spec(gt=0, unit="s", doc="bias correlation time (Gauss-Markov)")] = None
+    #: the fault parameters isolation estimates for this sensor (testbed.run.estimation):
+    #: ``bias`` (an offset on the reading), ``gain`` (a relative gain error)
+    estimate: tuple[Literal["bias", "gain"], ...] = ("bias",)
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -84,6 +87,33 @@ class Emulation:
 
 
 @dataclass(frozen=True)
+class Estimate:
+    """The fault parameter isolation estimates for a component (testbed.run.estimation).
+
+    Either ``parameters``, FDI parameters (glob patterns) scaled by ``1 - x`` (``effect:
+    loss``, e.g. the share of C_T and C_P a damaged blade loses) or ``1 + x`` (``effect:
+    increase``, e.g. the relative rise of a winding resistance); or ``input``, a surface
+    input stuck at the constant ``x`` [its unit]. ``x`` is in the unit of the truth fault's
+    magnitude; ``range`` bounds it; ``size`` is its typical size (the first secant step).
+    """
+
+    __pydantic_config__ = CONFIG
+    label: str
+    size: Annotated[float, Spec(gt=0, doc="typical size of the fault parameter")]
+    parameters: tuple[str, ...] = ()
+    effect: Literal["loss", "increase"] = "increase"
+    input: str | None = None
+    range: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        if bool(self.parameters) == (self.input is not None):
+            raise ScenarioError("estimate needs exactly one of 'parameters' or 'input'")
+        if self.range is not None and not self.range[0] < self.range[1]:
+            raise ScenarioError(f"estimate.range must be [low, high] with low < high, not {list(self.range)}")
+
+
+@dataclass(frozen=True)
 class Component:
     """A physical component: the equations its fault violates and the truth faults on it."""
 
@@ -91,6 +121,7 @@ class Component:
     equations: tuple[str, ...]
     faults: dict[str, tuple[str, ...]] = field(default_factory=dict)
     emulate: Emulation | None = None
+    estimate: Estimate | None = None
 
     def __post_init__(self) -> None:
         if not self.equations:
@@ -265,6 +296,19 @@ class ModelBinding:
                     raise fail(
                         f"components.{name}.emulate.jam",
                         f"'{em.jam}' is not a known variable of '{model.name}'{did_you_mean(em.jam, knowns)}",
+                    )
+            est = comp.estimate
+            if est is not None:
+                for pattern in est.parameters:
+                    if not fnmatch.filter(params, pattern):
+                        raise fail(
+                            f"components.{name}.estimate.parameters",
+                            f"'{pattern}' matches no parameter of '{model.name}'{did_you_mean(pattern, params)}",
+                        )
+                if est.input is not None and est.input not in knowns:
+                    raise fail(
+                        f"components.{name}.estimate.input",
+                        f"'{est.input}' is not a known variable of '{model.name}'{did_you_mean(est.input, knowns)}",
                     )
         groups = {model.equation(f).group or "" for f in model.faults}
         for g in self.groups:

@@ -35,6 +35,8 @@ CODE_GLOBS = (
     "testbed/run/detection.py",
     "testbed/run/bank.py",
     "testbed/run/sensitivity.py",
+    "testbed/run/estimation.py",
+    "fdi/fault_estimation.py",
     "fdi/numeric/**/*.py",
     "aircraft/**/*.xml",
     "aircraft/**/*.yaml",

@@ -82,6 +82,7 @@ class Calibration:
     parameters: dict[str, float] = field(default_factory=dict)  #: identified values (empty: none)
     identification: dict[str, Any] = field(default_factory=dict)  #: the identification's report
     sequential: dict[str, Any] = field(default_factory=dict)  #: the sequential detector, when used
+    estimation: dict[str, Any] = field(default_factory=dict)  #: noise and margin level of fault estimation
     cached: bool = False
 
     def table(self) -> dict[str, tuple[float, float, float]]:
@@ -116,6 +117,7 @@ class Calibration:
             parameters=dict(d.get("parameters", {})),
             identification=dict(d.get("identification", {})),
             sequential=dict(d.get("sequential", {})),
+            estimation=dict(d.get("estimation", {})),
             cached=True,
         )
 

@@ -29,6 +29,7 @@ from .bank import FdiSetup, build_fdi, seed_streams
 from .cache import Unusable, cache_dir, code_version, note, read_checked_json, write_checked_json
 from .calibration import Calibration, calibrate, fly
 from .detection import RunDetection, detect
+from .estimation import EstimatedIsolation, calibrate_estimation, estimate_isolation, fault_models
 from .isolation import Hypothesis, Isolation, hypotheses, isolate, isolation_verdict
 from .sensitivity import direction_consistent, emulate, first_responders, one_way, prebuild
 from .sequential import identify_unit
@@ -51,6 +52,7 @@ class RunResult:
     alarms: dict[str, np.ndarray] = field(default_factory=dict)
     detection: RunDetection | None = None
     isolation: Isolation | None = None
+    estimation: EstimatedIsolation | None = None  #: the fault estimates behind the isolation
     hypotheses: tuple[Hypothesis, ...] = ()
     failure: str | None = None  #: why the run could not be scored (divergence)
     timings: dict[str, float] = field(default_factory=dict)
@@ -213,6 +215,10 @@ def calibration_for(
     sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
     params = dict(fdi.parameters) if ident is not None else {}
     cal = replace(cal, sensitivity=sens, parameters=params, identification=report)
+    est = calibrate_estimation(fdi, first, cal, scenario.fdi.thresholds, hypotheses(fdi.model, fdi.declared))
+    if progress:
+        progress(f"fault estimation: margin level {est['level']:.1f} from {len(est['trials'])} trials")
+    cal = replace(cal, estimation=est)
     write_checked_json(path, {"key": key, "calibration": cal.to_json()})
     return cal
 
@@ -254,8 +260,10 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
     """Residuals, detection and isolation of ``result.log`` against ``cal``: the one scoring
     path of single runs and campaign runs.
 
-    Isolation uses the numerical fault sensitivity of the calibration: the first
-    responders of each hypothesis and the direction in which they moved.
+    Isolation: the structural rules with the numerical fault sensitivity of the calibration
+    (the first responders of each hypothesis and the direction in which they moved), then
+    fault estimation over the structurally consistent hypotheses after the first alarm
+    (:mod:`testbed.run.estimation`), which names one when the data support one.
     """
     fdi, scenario, log = result.fdi, result.scenario, result.log
     assert log is not None
@@ -283,13 +291,18 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
     first = first_responders(cal.sensitivity)
     observed = observed_signs(log.time, result.residuals, cal, det)
     ways = one_way(fdi)
-    result.isolation = isolate(
-        {d.name: d.first_alarm for d in det.residuals},
+    first_alarms = {d.name: d.first_alarm for d in det.residuals}
+    structural = isolate(
+        first_alarms,
         result.hypotheses,
         fdi.sensitivity,
         first,
         lambda h: direction_consistent(h, cal.sensitivity, observed, ways),
     )
+    result.estimation = estimate_isolation(fdi, log, cal, first_alarms, result.hypotheses, structural)
+    result.isolation = result.estimation.isolation
+    if result.estimation.note and result.estimation.note != "no alarm":
+        result.warnings.append(f"isolation by fault estimation not used: {result.estimation.note}")
 
 
 def run_scenario(
@@ -313,6 +326,7 @@ def run_scenario(
     policy = scenario.fdi.thresholds
     streams = seed_streams(scenario.seed, policy.calibration_flights)
     fdi = build_fdi(scenario, seed=streams["parameters"], model=model)
+    fault_models(fdi)  # a fault parameter the bank cannot express: ScenarioError before any flight
     t1 = time.perf_counter()
     if progress:
         progress(

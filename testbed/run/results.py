@@ -86,6 +86,25 @@ def summary(result: RunResult) -> dict[str, Any]:
         "rule": iso.rule,
         "history": [{"time_s": _r(t), "hypotheses": list(c)} for t, c in iso.history],
     }
+    if result.estimation is not None:
+        est = result.estimation.to_json()
+        out["isolation"]["estimation"] = est
+        best = est["best"]
+        # the estimate an operator reads: magnitude, interval, when it settled
+        out["isolation"]["estimate"] = (
+            {
+                "hypothesis": best["hypothesis"],
+                "label": best["label"],
+                "value": best["value"],
+                "interval": best["interval"],
+                "text": best["text"],
+                "settled_s": best["settled_s"],
+                "margin": est["margin"],
+                "level": est["level"],
+            }
+            if best is not None and iso.candidates and best["hypothesis"] in iso.candidates
+            else None
+        )
     injected_eqs = {e for f in out["faults"] for e in f["equations"]}
     sens = result.fdi.sensitivity
     residuals = []
@@ -204,6 +223,14 @@ def human_summary(s: dict[str, Any]) -> str:
             f"  isolation ({iso['rule']}, settled at {iso['time_s']:.2f} s): {', '.join(iso['hypotheses'])}"
         )
         lines.append(f"    candidate equations: {', '.join(iso['candidates'])}")
+        est = iso.get("estimation") or {}
+        for e in est.get("estimates", [])[:4]:
+            mark = "*" if e["hypothesis"] in iso["hypotheses"] else " "
+            margin = e["cost"] - est["estimates"][0]["cost"] if e["cost"] is not None else float("nan")
+            settled = f", settled at {e['settled_s']:.2f} s" if e["settled_s"] is not None else ""
+            lines.append(f"   {mark}{e['hypothesis']:<16} {e['text']}{settled} (margin {margin:.1f})")
+        if est.get("level") is not None and est.get("estimates"):
+            lines.append(f"    margin level {est['level']:.1f}; not estimated: {', '.join(est['unestimated']) or '-'}")
     v = s["verdict"]
     lines.append(
         f"  verdict: {'PASS' if v['pass'] else 'FAIL'} ({v['expected']}){': ' + v['reason'] if v['reason'] else ''}"

@@ -1,0 +1,406 @@
+"""Isolation by fault estimation: each consistent hypothesis's fault fitted after the alarm.
+
+The structural rules of :mod:`testbed.run.isolation` say which hypotheses *can* explain the
+alarms; with noise, parameter errors and a propeller whose fault moves the same residuals as
+a current-sensor bias, several can. Here each structurally consistent hypothesis gets its
+fault parameter, declared in the model's binding file (``sensors.<channel>.estimate``,
+``components.<name>.estimate``; :mod:`testbed.config.binding`):
+
+* a sensor: a bias on its reading (and a relative gain error where the binding lists it);
+* a component: FDI parameters scaled (blade damage: C_T and C_P times ``1 - d``; a winding
+  resistance: ``R_m`` times ``1 + x``), or a surface input stuck at a constant deflection.
+
+The parameter is fitted by least squares over every residual on the window
+``[t_a, t_a + WINDOW]`` after the first alarm ``t_a`` (from ``result.detection``, so it works
+after the band and the sequential policy alike), with each residual tared over the
+``REFERENCE`` seconds before ``t_a - LEAD`` and weighted by its noise level and correlation
+time (:class:`fdi.fault_estimation.FaultFit`). Hypotheses are ranked by their GLR cost; the
+verdict is the best one when its margin over the next reaches the *level*, otherwise the
+ambiguity set with the margins.
+
+The noise levels and the level are calibrated once per FDI unit, on its first fault-free
+calibration flight (:func:`calibrate_estimation`): the residuals' spread over the fit windows
+of several pseudo alarms, and the largest margin by which a wrong hypothesis beat the true
+one (or any hypothesis beat the others without a fault) when the binding's reference faults
+are emulated there (sensor biases of ``fault_size``; components as ``emulate`` says),
+ranked in the linearised fit.
+
+References
+----------
+M. Basseville and I. Nikiforov, *Detection of Abrupt Changes: Theory and Application*,
+Prentice Hall, 1993 (the GLR test and isolation among fault hypotheses).
+R. Isermann, *Fault-Diagnosis Systems*, Springer, 2006, Ch. 10 (parameter estimation for
+fault diagnosis).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from fdi.errors import AnalysisError
+from fdi.fault_estimation import FaultFit, FaultModel, NoiseLevel, Ranking, verdict
+from fdi.identify import autocorrelation_time
+from testbed.errors import ScenarioError
+
+from .isolation import Hypothesis, Isolation, _eq_key, candidates, signatures
+
+if TYPE_CHECKING:  # pragma: no cover
+    from testbed.config import ThresholdPolicy
+    from testbed.truth import FlightLog
+
+    from .bank import FdiSetup
+    from .calibration import Calibration
+
+REFERENCE = 5.0  #: tare window before the fault [s]
+LEAD = 0.5  #: the fault is taken to start this long before the first alarm [s]
+WINDOW = 8.0  #: fit window after the first alarm [s]
+MIN_WINDOW = 1.0  #: shortest fit window worth estimating on [s]
+DECIMATE = 5
+PSEUDO_ALARMS = 3  #: pseudo alarm times per calibration flight
+MIN_LEVEL = 10.0  #: the margin level never goes below this (2 log LR: odds of about 150:1)
+
+
+def fault_models(fdi: FdiSetup) -> dict[str, tuple[FaultModel, ...]]:
+    """Hypothesis -> its fault models, from the binding (those the bank sees at all).
+
+    Raises
+    ------
+    ScenarioError
+        A component's declared fault parameter that the bank cannot express (a parameter no
+        generator of the bank uses, an input the bank does not read).
+    """
+    declared = fdi.declared
+    bank = fdi.bank
+    inputs = set(bank.inputs)
+    out: dict[str, tuple[FaultModel, ...]] = {}
+    for channel, entry in declared.sensors.items():
+        fed = tuple(v for v in declared.variables_of(channel) if v in inputs)
+        if not fed:
+            continue  # no residual reads this sensor: never a candidate
+        out[f"sensor:{channel}"] = tuple(
+            FaultModel(
+                f"sensor:{channel}",
+                kind,
+                fed,
+                entry.fault_size if kind == "bias" else 0.05,
+                label=f"{channel} {kind}",
+                bounds=(-0.9, 10.0) if kind == "gain" else (-math.inf, math.inf),
+            )
+            for kind in entry.estimate
+        )
+    for name, comp in declared.components.items():
+        est = comp.estimate
+        if est is None:
+            continue
+        bounds = tuple(est.range) if est.range is not None else (-math.inf, math.inf)
+        if est.input is not None:
+            model = FaultModel(name, "constant", (est.input,), est.size, label=est.label, bounds=bounds)
+        else:
+            sign = -1.0 if est.effect == "loss" else 1.0
+            model = FaultModel(
+                name, "scale", est.parameters, est.size, label=est.label, sign=sign, bounds=bounds
+            )
+        try:
+            model.resolve(bank)
+        except AnalysisError as exc:
+            raise ScenarioError(f"{declared.source}: components.{name}.estimate: {exc}") from None
+        out[name] = (model,)
+    return out
+
+
+def _noise(cal: Calibration) -> dict[str, NoiseLevel]:
+    return {n: NoiseLevel(float(s), float(t)) for n, (s, t) in cal.estimation.get("noise", {}).items()}
+
+
+def _pseudo_alarms(time: np.ndarray, live_from: float) -> list[float]:
+    lo = live_from + REFERENCE + LEAD
+    hi = float(time[-1]) - WINDOW
+    if hi <= lo:
+        return []
+    return [float(x) for x in np.linspace(lo, hi, PSEUDO_ALARMS)]
+
+
+def _emulated_data(
+    fdi: FdiSetup, log: FlightLog, h: str, t_fault: float, sig: dict[str, np.ndarray]
+) -> tuple[Any, dict[str, np.ndarray]] | None:
+    """(bank, signals) with hypothesis ``h``'s reference fault from ``t_fault``, or None."""
+    from .sensitivity import parameter_faults
+
+    after = log.time >= t_fault
+    declared = fdi.declared
+    if h.startswith("sensor:"):
+        ch = h.removeprefix("sensor:")
+        entry = declared.sensors[ch]
+        fed = [v for v in declared.variables_of(ch) if v in sig]
+        return fdi.bank, {**sig, **{v: np.where(after, sig[v] + entry.fault_size, sig[v]) for v in fed}}
+    comp = declared.components.get(h)
+    if comp is None or comp.emulate is None:
+        return None
+    if comp.emulate.jam is not None and comp.emulate.jam in sig:
+        u = sig[comp.emulate.jam]
+        k0 = int(np.argmax(after))
+        return fdi.bank, {**sig, comp.emulate.jam: np.where(after, 2.0 * u - u[k0], u)}
+    changes = parameter_faults(fdi).get(h)
+    if not changes:
+        return None
+    return fdi.bank.with_parameters(changes), sig
+
+
+def calibrate_estimation(
+    fdi: FdiSetup,
+    log: FlightLog,
+    cal: Calibration,
+    policy: ThresholdPolicy,
+    hyps: Sequence[Hypothesis],
+) -> dict[str, Any]:
+    """The estimation block of a calibration: noise levels and the margin level (module
+    docstring), from a fault-free calibration flight of the unit."""
+    models = fault_models(fdi)
+    times = _pseudo_alarms(np.asarray(log.time), policy.live_from)
+    if not times or not models:
+        return {
+            "noise": {},
+            "level": math.inf,
+            "trials": [],
+            "note": "flight too short to calibrate estimation",
+        }
+    sig = fdi.binding.signals_from(log, fdi.bank.inputs)
+    healthy = fdi.bank.run(log.time, sig).residuals
+    angles = fdi.angle_residuals
+    usable = [n for n, c in cal.residuals.items() if not c.excluded]
+    noise: dict[str, list[float]] = {}
+    for n in usable:
+        parts = []
+        for ta in times:
+            t_f = ta - LEAD
+            ref = (log.time >= t_f - REFERENCE) & (log.time < t_f)
+            win = (log.time >= ta) & (log.time <= ta + WINDOW)
+            x = np.asarray(healthy[n], dtype=float)
+            d = x[win] - float(np.nanmean(x[ref]))
+            parts.append(np.angle(np.exp(1j * d)) if n in angles else d)
+        allx = np.concatenate(parts)
+        if not np.isfinite(allx).all():
+            continue
+        std = float(np.sqrt(np.mean(allx**2)))
+        if std > 0:
+            tau = float(np.median([autocorrelation_time(p) for p in parts]))
+            noise[n] = [std, tau]
+    levels = {n: NoiseLevel(s, t) for n, (s, t) in noise.items()}
+    sigs = signatures(hyps, fdi.sensitivity)
+    flat = [m for ms in models.values() for m in ms]
+    trials: list[dict[str, Any]] = []
+    worst = 0.0
+    for i, ta in enumerate(times):
+        fit = FaultFit(
+            fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, ta + WINDOW),
+            reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
+        )  # fmt: skip
+        # fault-free: how decisively does noise alone pick a hypothesis?
+        ff = _Linear(fit, flat).ranking(fit.base, list(models))
+        if len(ff) >= 2:
+            worst = max(worst, ff[1][1] - ff[0][1])
+            trials.append(
+                {"alarm": ta, "truth": None, "best": ff[0][0], "margin": round(ff[1][1] - ff[0][1], 3)}
+            )
+        if i != len(times) // 2:
+            continue
+        # emulated reference faults at the middle pseudo alarm, ranked as a run ranks them
+        for h in models:
+            data = _emulated_data(fdi, log, h, ta - LEAD, sig)
+            if data is None:
+                continue
+            raw = _run(data[0], fit, data[1])
+            # emulated in the parameters, the fault is there before the onset too: tare on healthy
+            tare = healthy if data[0] is not fdi.bank else None
+            trig = frozenset(
+                n for n in usable if _alarms(raw[n], (tare or raw)[n], fit, cal.residuals[n], ta, n in angles)
+            )
+            if not trig:
+                continue  # the reference fault is not detected here: nothing to isolate
+            pool = [g for g in candidates(trig, hyps, sigs)[0] if g in models]
+            if h not in pool:
+                trials.append({"alarm": ta, "truth": h, "best": None, "note": "not structurally consistent"})
+                continue
+            emulated = FaultFit(
+                data[0], log.time, data[1], onset=ta - LEAD, window=(ta, ta + WINDOW),
+                reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE, tare=tare,
+            )  # fmt: skip
+            ranked = emulated.rank([m for g in pool for m in models[g]], iterations=3).estimates
+            cost = {e.hypothesis: e.cost for e in ranked}
+            wrong = min((c for g, c in cost.items() if g != h), default=math.inf)
+            confident_error = max(0.0, cost[h] - wrong)
+            worst = max(worst, confident_error)
+            trials.append(
+                {
+                    "alarm": ta,
+                    "truth": h,
+                    "best": ranked[0].hypothesis,
+                    "pool": len(pool),
+                    "margin": round(ranked[1].cost - ranked[0].cost, 3) if len(ranked) > 1 else None,
+                    "confident_error": round(confident_error, 3),
+                }
+            )
+    level = max(MIN_LEVEL, worst)
+    return {
+        "noise": noise,
+        "level": level,
+        "trials": trials,
+        "window": {"reference": REFERENCE, "lead": LEAD, "fit": WINDOW},
+    }
+
+
+def _alarms(x: np.ndarray, tare: np.ndarray, fit: FaultFit, c: Any, ta: float, angle: bool) -> bool:
+    """Does residual ``x`` (tared on ``tare`` before the onset) leave its calibrated band
+    for a tenth of the fit window?"""
+    if not math.isfinite(c.threshold):
+        return False
+    w = (fit.time >= ta) & (fit.time <= ta + WINDOW)
+    ref = (fit.time >= fit.onset - REFERENCE) & (fit.time < fit.onset)
+    d = x[w] - float(np.nanmean(np.asarray(tare)[: len(fit.time)][ref]))
+    if angle:
+        d = np.angle(np.exp(1j * d))
+    return bool(np.mean(np.abs(d) > c.threshold * c.std) > 0.1)
+
+
+def _run(bank: Any, fit: FaultFit, signals: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    keep = len(fit.time)
+    res = bank.run(fit.time, {k: np.asarray(v)[:keep] for k, v in signals.items() if k in bank.inputs})
+    return {n: np.asarray(res.residuals[n], dtype=float) for n in bank.names}
+
+
+class _Linear:
+    """Each model's effect linearised at its nominal parameter on one flight window: the
+    ranking of many emulated faults for one bank run per model."""
+
+    def __init__(self, fit: FaultFit, models: Sequence[FaultModel]) -> None:
+        self.effects: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
+        for m in models:
+            targets = m.resolve(fit.bank)
+            if m.kind == "constant":
+                theta0 = float(np.mean([fit.signals[v][fit.k0] for v in targets]))
+                d0 = fit.evaluate(m, targets, theta0) - fit.base
+            else:
+                theta0, d0 = 0.0, np.zeros_like(fit.base)
+            lo, hi = m.bounds
+            theta1 = float(np.clip(theta0 + m.step, lo, hi))
+            g = (fit.evaluate(m, targets, theta1) - fit.base - d0) / (theta1 - theta0)
+            self.effects.setdefault(m.hypothesis, []).append((d0, g))
+
+    def ranking(self, observed: np.ndarray, pool: Sequence[str]) -> list[tuple[str, float]]:
+        out = []
+        for h in pool:
+            best = math.inf
+            for d0, g in self.effects.get(h, ()):
+                a = observed + d0
+                gg = float(g @ g)
+                c = float(a @ a) - (float(g @ a) ** 2 / gg if gg > 0 else 0.0)
+                best = min(best, c)
+            if math.isfinite(best):
+                out.append((h, best))
+        return sorted(out, key=lambda x: (x[1], x[0]))
+
+
+@dataclass(frozen=True)
+class EstimatedIsolation:
+    """What estimation added to a run's isolation."""
+
+    isolation: Isolation
+    ranking: Ranking | None
+    pool: tuple[str, ...]  #: the structurally consistent hypotheses
+    unestimated: tuple[str, ...]  #: ... of which the binding declares no fault parameter
+    level: float
+    window: tuple[float, float] | None
+    note: str = ""
+    structural: Isolation | None = None  #: the structural isolation it started from
+
+    def to_json(self) -> dict[str, Any]:
+        r = self.ranking
+        best = r.estimates[0] if r and r.estimates else None
+        return {
+            "level": self.level if math.isfinite(self.level) else None,
+            "window_s": list(self.window) if self.window else None,
+            "pool": list(self.pool),
+            "unestimated": list(self.unestimated),
+            "margin": (round(r.margin(), 3) if r and math.isfinite(r.margin()) else None),
+            "best": best.to_json() if best else None,
+            "estimates": [e.to_json() for e in r.estimates] if r else [],
+            "note": self.note,
+            "structural": list(self.structural.candidates) if self.structural else None,
+        }
+
+
+def estimate_isolation(
+    fdi: FdiSetup,
+    log: FlightLog,
+    cal: Calibration,
+    first_alarms: Mapping[str, float | None],
+    hyps: Sequence[Hypothesis],
+    fallback: Isolation,
+) -> EstimatedIsolation:
+    """Isolation by fault estimation after the first alarm (module docstring). Without an
+    alarm, a calibrated estimation block, or an estimable consistent hypothesis, the
+    structural isolation ``fallback`` stands (and the note says why)."""
+    level = float(cal.estimation.get("level", math.inf)) if cal.estimation else math.inf
+    times = [t for t in first_alarms.values() if t is not None]
+    if not times:
+        return EstimatedIsolation(fallback, None, (), (), level, None, "no alarm")
+    if not cal.estimation:
+        return EstimatedIsolation(
+            fallback, None, (), (), level, None, "the calibration has no estimation block"
+        )
+    ta = min(times)
+    t_end = min(ta + WINDOW, float(log.time[-1]))
+    if t_end - ta < MIN_WINDOW:
+        return EstimatedIsolation(
+            fallback, None, (), (), level, None, f"less than {MIN_WINDOW:g} s after the alarm"
+        )
+    trig = frozenset(r for r, t in first_alarms.items() if t is not None and t <= t_end)
+    sigs = signatures(hyps, fdi.sensitivity)
+    pool, _ = candidates(trig, hyps, sigs)
+    models = fault_models(fdi)
+    estimable = [h for h in pool if h in models]
+    unestimated = tuple(h for h in pool if h not in models)
+    if not estimable:
+        return EstimatedIsolation(
+            fallback,
+            None,
+            tuple(pool),
+            unestimated,
+            level,
+            (ta, t_end),
+            "no consistent hypothesis is estimable",
+        )
+    sig = fdi.binding.signals_from(log, fdi.bank.inputs)
+    fit = FaultFit(
+        fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, t_end), reference=REFERENCE,
+        noise=_noise(cal), wrap=sorted(fdi.angle_residuals), decimate=DECIMATE,
+    )  # fmt: skip
+    ranking = fit.rank([m for h in estimable for m in models[h]])
+    v = verdict(ranking, level)
+    by_name = {h.name: h for h in hyps}
+    chosen = v.candidates
+    settled = max(
+        (e.settled for e in ranking.estimates if e.hypothesis in chosen and e.settled), default=t_end
+    )
+    iso = Isolation(
+        candidates=chosen,
+        equations=tuple(sorted({e for c in chosen for e in by_name[c].equations}, key=_eq_key)),
+        components=tuple(sorted({by_name[c].component for c in chosen})),
+        time=float(settled),
+        rule="estimated" if v.unique else "ambiguous",
+        history=(*fallback.history, (float(settled), chosen)),
+    )
+    return EstimatedIsolation(iso, ranking, tuple(pool), unestimated, level, (ta, t_end), structural=fallback)
+
+
+__all__ = [
+    "EstimatedIsolation",
+    "calibrate_estimation",
+    "estimate_isolation",
+    "fault_models",
+]
