@@ -27,6 +27,7 @@ from testbed.config import Scenario
 from testbed.config.campaign import Campaign, Group, RunDraw
 from testbed.run import RunResult
 from testbed.run.calibration import Calibration, fly
+from testbed.run.isolation import isolation_verdict
 from testbed.run.pipeline import score_flight, unit_of
 
 from .critical import critical_multipliers, sequential_multipliers
@@ -75,6 +76,8 @@ class Row:
     isolation_rule: str = ""
     isolation_time: float | None = None
     isolation_correct: bool | None = None
+    structural_candidates: tuple[str, ...] = ()  #: the structural rules' candidates, before estimation
+    structural_correct: bool | None = None  #: ... and whether they alone isolated correctly
     estimate_hypothesis: str | None = None  #: the best-fitting hypothesis of fault estimation
     estimate_label: str | None = None
     estimate: float | None = None  #: its fault parameter, in the fault kind's unit
@@ -177,6 +180,7 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
     assert det is not None and iso is not None
     est = result.estimation.to_json() if result.estimation is not None else {}
     best = est.get("best") or {}
+    structural = result.estimation.structural if result.estimation is not None else None
     if policy.sequential is not None:
         pre, post = sequential_multipliers(log.time, ratios, live_from=policy.live_from, onset=scenario.onset)
     else:
@@ -212,6 +216,12 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
         isolation_time=iso.time,
         isolation_correct=(
             bool(verdict["isolation"]["correct"]) if scenario.faults and det.detected else None
+        ),
+        structural_candidates=structural.candidates if structural is not None else (),
+        structural_correct=(
+            bool(isolation_verdict(structural, injected, result.hypotheses, result.fdi.sensitivity)["correct"])
+            if structural is not None and scenario.faults and det.detected
+            else None
         ),
         estimate_hypothesis=best.get("hypothesis"),
         estimate_label=best.get("label"),
