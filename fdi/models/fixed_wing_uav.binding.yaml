@@ -63,7 +63,7 @@ sensors:
   Pt_m: {equation: s17, fault_size: 20.0, bias_std: 2.0, estimate: [bias, gain]}
   alpha_m: {equation: s18, fault_size: 0.05, bias_std: 0.008726646259971648}
   beta_m: {equation: s19, fault_size: 0.05, bias_std: 0.008726646259971648}
-  V_mot_m: {equation: s20, fault_size: 0.5, bias_std: 0.126, estimate: [bias, gain]}
+  V_mot_m: {equation: s20, fault_size: 0.5, bias_std: 0.126}
   I_mot_m: {equation: s21, fault_size: 1.0, bias_std: 0.4, estimate: [bias, gain]}
   n_m: {equation: s22, fault_size: 2.0, bias_std: 0.1}
 

@@ -5,6 +5,8 @@
 * ``delay_ecdf.png``: share of the faulty runs detected within a delay, per magnitude bin;
 * ``detection_vs_magnitude.png``: detection probability per magnitude bin, Wilson bars;
 * ``confusion.png``: injected component against diagnosed components;
+* ``estimates.png``: the estimated fault magnitude (isolation by fault estimation,
+  :mod:`testbed.run.estimation`) against the injected one, with its interval;
 * ``report.md``: the tables behind the plots.
 
 ``testbed report CAMPAIGN_DIR`` rebuilds all of it from the stored rows.
@@ -21,7 +23,7 @@ from testbed.config.campaign import FaultFamily, family_from_dict
 
 from .rows import Row
 
-PLOTS = ("roc.png", "delay_ecdf.png", "detection_vs_magnitude.png", "confusion.png")
+PLOTS = ("roc.png", "delay_ecdf.png", "detection_vs_magnitude.png", "confusion.png", "estimates.png")
 REPORT = "report.md"
 
 
@@ -181,6 +183,67 @@ def plot_confusion(summary: dict[str, Any], path: Path) -> Path:
     return _save(fig, path)
 
 
+def estimated_runs(rows: Sequence[Row]) -> dict[str, list[Row]]:
+    """Family -> its detected runs whose best-fitting hypothesis is the injected one (their
+    estimate is in the fault kind's unit, comparable with the injected magnitude)."""
+    out: dict[str, list[Row]] = {}
+    for r in rows:
+        if not (r.ok and r.faulty and r.detected and r.family and r.magnitude is not None):
+            continue
+        out.setdefault(r.family, [])
+        if r.estimate is not None and r.estimate_hypothesis in r.injected:
+            out[r.family].append(r)
+    return out
+
+
+def plot_estimates(rows: Sequence[Row], path: Path) -> Path:
+    """Estimated against injected magnitude per family, with the 95 % intervals."""
+    import matplotlib.pyplot as plt
+
+    fams = estimated_runs(rows)
+    fig, axes = plt.subplots(1, max(1, len(fams)), figsize=(4.2 * max(1, len(fams)), 4.0), squeeze=False)
+    for ax, (fam, sel) in zip(axes[0], sorted(fams.items())):
+        detected = sum(1 for r in rows if r.ok and r.family == fam and r.detected)
+        if sel:
+            x = [r.magnitude for r in sel]
+            y = [r.estimate for r in sel]
+            e = [1.96 * (r.estimate_std or 0.0) for r in sel]
+            ax.errorbar(x, y, yerr=e, fmt="o", ms=3, lw=0.8, capsize=2)
+            lo, hi = min(x + y), max(x + y)
+            ax.plot([lo, hi], [lo, hi], "k--", lw=0.8, label="estimate = injected")
+            ax.legend(fontsize=7, loc="upper left")
+        ax.set_xlabel("injected magnitude")
+        ax.set_ylabel("estimated magnitude")
+        ax.set_title(f"{fam}: {len(sel)}/{detected} detected runs estimated as injected", fontsize=9)
+        ax.grid(True, lw=0.3)
+    return _save(fig, path)
+
+
+def estimate_table(rows: Sequence[Row]) -> list[str]:
+    """Markdown lines: per family, how close the estimates come to the injected magnitude."""
+    out = [
+        "## Fault estimates",
+        "",
+        "Detected runs whose best-fitting hypothesis is the injected one; error = estimate - injected.",
+        "",
+        "| family | runs estimated / detected | median abs error | p90 abs error | injected inside the 95 % interval |",
+        "|---|---|---|---|---|",
+    ]
+    for fam, sel in sorted(estimated_runs(rows).items()):
+        detected = sum(1 for r in rows if r.ok and r.family == fam and r.detected)
+        err = sorted(abs(r.estimate - r.magnitude) for r in sel if r.estimate is not None and r.magnitude is not None)
+        inside = sum(
+            1
+            for r in sel
+            if r.estimate is not None and r.magnitude is not None
+            and abs(r.estimate - r.magnitude) <= 1.96 * (r.estimate_std or 0.0)
+        )  # fmt: skip
+        med = err[len(err) // 2] if err else None
+        p90 = err[min(len(err) - 1, int(0.9 * len(err)))] if err else None
+        out.append(f"| {fam} | {len(sel)}/{detected} | {_f(med, '.3g')} | {_f(p90, '.3g')} | {inside}/{len(sel)} |")
+    return out
+
+
 def _f(x: float | None, fmt: str = ".3f") -> str:
     return "-" if x is None else format(x, fmt)
 
@@ -192,7 +255,7 @@ def _ci(p: dict[str, Any], digits: int = 3) -> str:
     return f"{p['p']:.{digits}f} [{lo:.{digits}f}, {hi:.{digits}f}]"
 
 
-def markdown(summary: dict[str, Any]) -> str:
+def markdown(summary: dict[str, Any], rows: Sequence[Row] = ()) -> str:
     """``report.md``."""
     c = round(100 * summary["confidence"])
     runs = summary["runs"]
@@ -321,6 +384,8 @@ def markdown(summary: dict[str, Any]) -> str:
         for b in r["bins"]:
             ob = b["operating_point"]
             out.append(f"| | {b['label']} | {_f(b['auc'])} | {_f(ob['fpr'])} | {_f(ob['tpr'])} |")
+    if rows:
+        out += ["", *estimate_table(rows)]
     out += ["", "## Plots", ""] + [f"![{p[:-4]}]({p})" for p in PLOTS]
     if runs["failures"]:
         out += ["", "## Runs without scores", ""] + [
@@ -343,8 +408,9 @@ def write_report(folder: Path, summary: dict[str, Any], rows: Sequence[Row]) -> 
     plot_delay_ecdf(summary, rows, families, folder / PLOTS[1])
     plot_detection(summary, folder / PLOTS[2])
     plot_confusion(summary, folder / PLOTS[3])
+    plot_estimates(rows, folder / PLOTS[4])
     path = folder / REPORT
     tmp = folder / f".{REPORT}.{os.getpid()}.tmp"
-    tmp.write_text(markdown(summary), encoding="utf-8")
+    tmp.write_text(markdown(summary, rows), encoding="utf-8")
     os.replace(tmp, path)
     return path

@@ -362,6 +362,8 @@ def estimate_isolation(
     trig = frozenset(r for r, t in first_alarms.items() if t is not None and t <= t_end)
     sigs = signatures(hyps, fdi.sensitivity)
     pool, _ = candidates(trig, hyps, sigs)
+    # with an alarm that is not the fault's, the structural rules' own candidates stay in
+    pool = (*pool, *(h for h in fallback.candidates if h not in pool))
     models = fault_models(fdi)
     estimable = [h for h in pool if h in models]
     unestimated = tuple(h for h in pool if h not in models)

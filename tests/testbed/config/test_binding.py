@@ -113,3 +113,25 @@ def test_binding_file_errors_name_the_file_and_key(tmp_path: Path, uav: Structur
         load_binding(uav, MODEL, bad)
     with pytest.raises(ScenarioError, match="has no binding file"):
         load_binding(uav, tmp_path / "nothing.yaml")
+
+
+def test_estimate_errors_name_the_key(tmp_path: Path, uav: StructuralModel) -> None:
+    text = binding_file(MODEL).read_text(encoding="utf-8")
+    bad = tmp_path / "fixed_wing_uav.binding.yaml"
+    bad.write_text(
+        text.replace('parameters: ["C_T_*", "C_P_*"], effect', 'parameters: ["CT_*"], effect'),
+        encoding="utf-8",
+    )
+    with pytest.raises(
+        ScenarioError, match=r"components.propeller.estimate.parameters: 'CT_\*' matches no parameter"
+    ):
+        load_binding(uav, MODEL, bad)
+    bad.write_text(text.replace("input: delta_e_inp", "input: delta_e_in"), encoding="utf-8")
+    with pytest.raises(
+        ScenarioError,
+        match=r"estimate.input: 'delta_e_in' is not a known variable.*did you mean 'delta_e_inp'",
+    ):
+        load_binding(uav, MODEL, bad)
+    bad.write_text(text.replace("estimate: [bias, gain]", "estimate: [bias, offset]", 1), encoding="utf-8")
+    with pytest.raises(ScenarioError, match=r"sensors.Pt_m.estimate"):
+        parse_binding(bad)
