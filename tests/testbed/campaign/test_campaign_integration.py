@@ -72,12 +72,14 @@ def test_shipped_campaign_at_reduced_count(reference: CampaignResult) -> None:
         "delay_ecdf.png",
         "confusion.png",
         "detection_vs_magnitude.png",
+        "estimates.png",
     ):
         assert (folder / name).is_file(), name
     cal = json.loads((folder / "calibration.json").read_text())
     assert [u["unit"]["index"] for u in cal["units"]] == [0, 1]
     assert all(u["campaign_flights"]["completed"] == 4 for u in cal["units"])
     assert "## Detection probability" in (folder / "report.md").read_text()
+    assert "## Fault estimates" in (folder / "report.md").read_text()
 
 
 def test_report_rebuilds_from_stored_rows(

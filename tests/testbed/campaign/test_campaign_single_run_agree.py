@@ -1,6 +1,7 @@
 """A campaign unit and the single-run pipeline agree on the same flights: the same thresholds,
-the same fault sensitivity, the same detection and the same isolation (one calibration and
-scoring path; the campaign only decides where the flights fly)."""
+the same fault sensitivity and estimation levels, the same detection, the same isolation by
+fault estimation and the same estimates (one calibration and scoring path; the campaign only
+decides where the flights fly)."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from testbed.campaign import ExecutorConfig, load_campaign, run_campaign
 from testbed.run import RunResult
 from testbed.run.bank import build_fdi
 from testbed.run.calibration import Calibration, calibrate_from, calibration_flight, fly
+from testbed.run.estimation import calibrate_estimation
 from testbed.run.isolation import hypotheses
 from testbed.run.pipeline import score_flight
 from testbed.run.sensitivity import emulate
@@ -45,15 +47,17 @@ def test_campaign_unit_equals_the_single_run_pipeline_on_the_same_flights(tmp_pa
         logs.append(log)
     cal = calibrate_from(flights, base.fdi.thresholds, key=stored["key"])
     sens = emulate(fdi, logs[0], cal, base.fdi.thresholds)
-    cal = replace(cal, sensitivity=sens)
+    hyps = hypotheses(fdi.model, fdi.declared)
+    est = calibrate_estimation(fdi, logs[0], replace(cal, sensitivity=sens), base.fdi.thresholds, hyps)
+    cal = replace(cal, sensitivity=sens, estimation=est)
 
     from_campaign = Calibration.from_json(stored)
     assert cal.seeds == from_campaign.seeds
     assert cal.table() == from_campaign.table()  # thresholds, bit for bit
     assert cal.in_sample_alarms == from_campaign.in_sample_alarms
     assert sens == from_campaign.sensitivity
+    assert json.loads(json.dumps(est)) == from_campaign.estimation  # noise levels and margin level
 
-    hyps = hypotheses(fdi.model, fdi.declared)
     scored = 0
     for row in result.rows:
         draw = campaign.draw(row.group, row.index)
@@ -66,5 +70,8 @@ def test_campaign_unit_equals_the_single_run_pipeline_on_the_same_flights(tmp_pa
         assert single.detection.false_alarms == row.false_alarms, row.run_id
         assert single.isolation.candidates == row.candidates, row.run_id
         assert single.isolation.rule == row.isolation_rule, row.run_id
+        best = single.estimation.to_json()["best"] if single.estimation is not None else None
+        assert (best or {}).get("value") == row.estimate, row.run_id  # the same fault estimate
+        assert (best or {}).get("hypothesis") == row.estimate_hypothesis, row.run_id
         scored += single.isolation.rule != ""
     assert scored >= 3  # most runs alarm, so the isolation comparison is not vacuous

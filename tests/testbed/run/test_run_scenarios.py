@@ -59,11 +59,18 @@ def test_the_papers_experiment(runs: dict[str, tuple[Path, dict]]) -> None:
     cands = set(s["isolation"]["candidates"])
     assert cands & {"c93", "c95"}
     assert not any(c.startswith("s") for c in cands), cands
-    # the README's figures for seed 7: r_s22_18 fires at 32.04 s, isolation confirmed at 32.67 s
+    # the README's figures for seed 7: r_s22_18 fires at 32.04 s
     assert prop == "r_s22_18"
     assert r["peak_ratio_before_onset"] < 0.75
     assert 32.0 <= s["detection_time_s"] <= 32.5
-    assert s["isolation"]["rule"] == "confirmed" and s["isolation"]["components"] == ["propeller"]
+    assert s["isolation"]["rule"] == "estimated" and s["isolation"]["components"] == ["propeller"]
+    # the estimate: blade damage near the injected 0.5 (the FDI's C_T and C_P are off by up to
+    # 10 %, so is the estimate), with an interval and a settling time after the alarm
+    est = s["isolation"]["estimate"]
+    assert est["hypothesis"] == "propeller" and est["label"] == "blade damage"
+    assert abs(est["value"] - 0.5) < 0.1 and est["interval"][0] < est["value"] < est["interval"][1]
+    assert s["detection_time_s"] < est["settled_s"] <= 40.0
+    assert est["margin"] >= est["level"] > 0
     for f in ("summary.json", "timeseries.parquet", "residuals.png", "timings.json"):
         assert (folder / f).is_file()
     for key in (
