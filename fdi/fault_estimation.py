@@ -30,10 +30,28 @@ likelihood ratio between them; :func:`verdict` names the best one when the margi
 level (calibrated elsewhere, on fault-free and emulated data), and otherwise the ambiguity
 set of every hypothesis within the level of the best.
 
-The interval is the Gauss-Newton standard deviation ``(g' W g)^{-1/2}`` (``g``: the derivative
-of the weighted residuals), inflated by the reduced chi-square when the fit leaves more than
-noise (Ljung 1999, Sec. 9.2). The estimate *settles* at the first window end after which the
-estimate on every longer window stays within that interval.
+Residuals of one bank share sensors, so their noise is cross-correlated (a 43-residual bank
+of the fixed-wing UAV has about 4 independent ones). The weights above treat them as
+independent; with the residuals' correlation matrix ``R`` (calibrated on fault-free data,
+:class:`ResidualCorrelation`) a weighted direction ``d`` carries noise of variance
+``kappa(d) = sum_k d_k' R d_k / sum_k d_k' d_k`` times what independence assumes (the
+"effective number of degrees of freedom" of correlated fields, Bretherton et al. 1999). So:
+
+* the interval is the sandwich (misspecified weighting) standard deviation
+  ``sqrt(kappa(g) / g'g)`` of the Gauss-Newton fit (``g``: the derivative of the weighted
+  residuals), inflated by the reduced chi-square when the fit leaves more than noise
+  (quasi-likelihood dispersion; Ljung 1999, Sec. 9.2; McCullagh & Nelder 1989, Ch. 9);
+* the margin of hypothesis ``h`` over the best, ``J_h - J_1``, is divided by ``kappa`` of the
+  direction that tells them apart (the difference of their fitted residual vectors), never by
+  less than 1: a margin in units of independent residuals;
+* a margin is also compared with what the model error can produce: with the bank's
+  parameters known to a relative accuracy ``delta``, a hypothesis reproduces the fault's
+  effect only to about ``delta``, so it may leave ``delta^2`` of the explained cost
+  ``J_0 - J_1`` unexplained. :func:`verdict` keeps in the ambiguity set every hypothesis whose
+  margin is below ``delta^2 (J_0 - J_1)`` (``model_error``).
+
+The estimate *settles* at the first window end after which the estimate on every longer
+window stays within its interval.
 
 References
 ----------
@@ -42,6 +60,9 @@ Prentice Hall, 1993 (generalised likelihood ratio).
 L. Ljung, *System Identification: Theory for the User*, 2nd ed., Prentice Hall, 1999.
 H. Akaike, "A new look at the statistical model identification", IEEE Trans. Automatic
 Control 19(6), 1974.
+C. S. Bretherton, M. Widmann, V. P. Dymnikov, J. M. Wallace and I. Bladé, "The effective
+number of spatial degrees of freedom of a time-varying field", J. Climate 12(7), 1999.
+P. McCullagh and J. A. Nelder, *Generalized Linear Models*, 2nd ed., Chapman & Hall, 1989.
 """
 
 from __future__ import annotations
@@ -134,6 +155,58 @@ class NoiseLevel:
 
 
 @dataclass(frozen=True)
+class ResidualCorrelation:
+    """The residuals' noise correlation matrix (lag 0), estimated on fault-free data."""
+
+    names: tuple[str, ...]
+    matrix: np.ndarray
+
+    def __post_init__(self) -> None:
+        m = np.asarray(self.matrix, dtype=float)
+        if m.shape != (len(self.names), len(self.names)) or not np.isfinite(m).all():
+            raise AnalysisError(
+                f"residual correlation: a finite {len(self.names)}x{len(self.names)} matrix is needed, "
+                f"not shape {m.shape}"
+            )
+
+    @classmethod
+    def estimate(cls, samples: Mapping[str, np.ndarray]) -> ResidualCorrelation:
+        """From residual -> its normalised (zero-mean, unit-variance) noise samples, all of
+        one length."""
+        names = tuple(samples)
+        if not names:
+            return cls((), np.zeros((0, 0)))
+        z = np.array([np.asarray(samples[n], dtype=float) for n in names])
+        z = z - z.mean(axis=1, keepdims=True)
+        sd = np.sqrt(np.mean(z**2, axis=1))
+        z = z / np.where(sd > 0, sd, 1.0)[:, None]
+        return cls(names, np.clip(z @ z.T / z.shape[1], -1.0, 1.0))
+
+    def sub(self, names: Sequence[str]) -> np.ndarray:
+        """The matrix for ``names`` (a residual it does not know: uncorrelated)."""
+        at = {n: i for i, n in enumerate(self.names)}
+        idx = [at.get(n, -1) for n in names]
+        out = np.eye(len(names))
+        for a, i in enumerate(idx):
+            for b, j in enumerate(idx):
+                if a != b and i >= 0 and j >= 0:
+                    out[a, b] = self.matrix[i, j]
+        return out
+
+    def effective(self) -> float:
+        """Effective number of independent residuals, ``tr(R)^2 / ||R||_F^2``."""
+        m = np.asarray(self.matrix)
+        return float(np.trace(m) ** 2 / np.sum(m * m)) if len(m) else 0.0
+
+    def to_json(self) -> dict[str, Any]:
+        return {"names": list(self.names), "matrix": np.round(np.asarray(self.matrix), 4).tolist()}
+
+    @classmethod
+    def from_json(cls, d: Mapping[str, Any]) -> ResidualCorrelation:
+        return cls(tuple(d["names"]), np.asarray(d["matrix"], dtype=float).reshape(len(d["names"]), -1))
+
+
+@dataclass(frozen=True)
 class FaultEstimate:
     """One hypothesis's fitted fault parameter and how well it explains the residuals."""
 
@@ -185,12 +258,32 @@ class Ranking:
     cost0: float  #: J with no fault
     samples: int  #: fitted samples (after decimation)
     residuals: tuple[str, ...]  #: the residuals in the fit
+    #: per estimate: its cost above the best's over the correlation inflation of the
+    #: direction between them (0 for the best); empty: the raw cost differences
+    scaled: tuple[float, ...] = ()
+
+    def margins(self) -> dict[str, float]:
+        """Hypothesis -> its correlation-scaled margin over the best (module docstring)."""
+        if self.scaled:
+            return {e.hypothesis: m for e, m in zip(self.estimates, self.scaled, strict=True)}
+        c1 = self.estimates[0].cost if self.estimates else 0.0
+        return {e.hypothesis: e.cost - c1 for e in self.estimates}
+
+    def raw_margins(self) -> dict[str, float]:
+        """Hypothesis -> ``J_h - J_best``."""
+        c1 = self.estimates[0].cost if self.estimates else 0.0
+        return {e.hypothesis: e.cost - c1 for e in self.estimates}
 
     def margin(self) -> float:
-        """J of the second best minus J of the best (inf with a single hypothesis)."""
+        """The smallest scaled margin of another hypothesis over the best (inf with a single
+        hypothesis)."""
         if len(self.estimates) < 2:
             return math.inf if self.estimates else 0.0
-        return self.estimates[1].cost - self.estimates[0].cost
+        return min(m for h, m in self.margins().items() if h != self.estimates[0].hypothesis)
+
+    def explained(self) -> float:
+        """``J_0 - J_best``: what the best hypothesis explains."""
+        return max(0.0, self.cost0 - self.estimates[0].cost) if self.estimates else 0.0
 
 
 @dataclass(frozen=True)
@@ -200,21 +293,27 @@ class Verdict:
     best: str | None
     unique: bool
     candidates: tuple[str, ...]  #: the best alone, or the ambiguity set
-    margins: dict[str, float] = field(default_factory=dict)  #: hypothesis -> J_h - J_best
+    margins: dict[str, float] = field(default_factory=dict)  #: hypothesis -> scaled margin
     level: float = 0.0
+    floor: float = 0.0  #: the model-error floor of the raw margins, ``delta^2 (J_0 - J_1)``
 
 
-def verdict(ranking: Ranking, level: float) -> Verdict:
-    """The best hypothesis when its margin over the next reaches ``level``; otherwise every
-    hypothesis within ``level`` of the best (the ambiguity set)."""
+def verdict(ranking: Ranking, level: float, *, model_error: float = 0.0) -> Verdict:
+    """The best hypothesis when every other's scaled margin reaches ``level`` and its raw
+    margin the model-error floor ``model_error^2 (J_0 - J_best)``; otherwise the ambiguity
+    set: the best and every hypothesis short of either."""
     if not ranking.estimates:
         return Verdict(None, False, (), {}, level)
     best = ranking.estimates[0]
-    margins = {e.hypothesis: e.cost - best.cost for e in ranking.estimates}
-    if ranking.margin() >= level:
-        return Verdict(best.hypothesis, True, (best.hypothesis,), margins, level)
-    cand = tuple(e.hypothesis for e in ranking.estimates if margins[e.hypothesis] < level)
-    return Verdict(best.hypothesis, False, cand, margins, level)
+    margins = ranking.margins()
+    raw = ranking.raw_margins()
+    floor = model_error**2 * ranking.explained()
+    cand = tuple(
+        e.hypothesis
+        for e in ranking.estimates
+        if e is best or margins[e.hypothesis] < level or raw[e.hypothesis] < floor
+    )
+    return Verdict(best.hypothesis, len(cand) == 1, cand, margins, level, floor)
 
 
 def _wrap(x: np.ndarray) -> np.ndarray:
@@ -247,6 +346,8 @@ class FaultFit:
         Residual -> its samples (on ``time``) to take the reference means from, instead of
         this bank's: for data whose fault was emulated in the bank parameters, which apply
         before the onset too.
+    correlation
+        The residuals' noise correlation; without it they count as independent.
     """
 
     def __init__(
@@ -262,6 +363,7 @@ class FaultFit:
         wrap: Sequence[str] = (),
         decimate: int = 5,
         tare: Mapping[str, np.ndarray] | None = None,
+        correlation: ResidualCorrelation | None = None,
     ) -> None:
         t = np.asarray(time, dtype=float)
         start, end = window
@@ -304,6 +406,7 @@ class FaultFit:
             raise AnalysisError("fault estimation: no residual with a noise level is finite in the window")
         self.offsets = np.array(offsets)
         self.weights = np.array(weights)
+        self.correlation = correlation.sub(self.names) if correlation is not None else np.eye(len(self.names))
         self.base = self.vector(base)
         self.cost0 = float(self.base @ self.base)
         #: independent samples in the fit
@@ -346,8 +449,20 @@ class FaultFit:
         e = self.vector(self._raw(bank, sig))
         return np.where(np.isfinite(e), e, self.base)
 
+    def inflation(self, d: np.ndarray) -> float:
+        """``kappa(d)``: the noise variance along weighted direction ``d`` over what independent
+        residuals give (module docstring); at least 1."""
+        D = np.asarray(d, dtype=float).reshape(len(self.names), -1)
+        dd = float(np.sum(D * D))
+        if not dd > 0:
+            return 1.0
+        return max(1.0, float(np.sum(D * (self.correlation @ D))) / dd)
+
     def estimate(self, model: FaultModel, *, iterations: int = 6) -> FaultEstimate:
         """Fit ``model``'s parameter (Gauss-Newton with a secant derivative, bounded)."""
+        return self._fit(model, iterations)[0]
+
+    def _fit(self, model: FaultModel, iterations: int) -> tuple[FaultEstimate, np.ndarray]:
         targets = model.resolve(self.bank)
         lo, hi = model.bounds
         if model.kind == "constant":
@@ -395,10 +510,10 @@ class FaultFit:
         cost = float(best_e @ best_e)
         gg = float(g @ g)
         chi = cost / max(1.0, self.effective - 1.0)  # reduced chi-square, one parameter
-        std = math.sqrt(max(1.0, chi) / gg) if gg > 0 else math.inf
+        std = math.sqrt(max(1.0, chi) * self.inflation(g) / gg) if gg > 0 else math.inf
         settled = self._settled(g, best_e, best_t, std)
         cost_free = self.cost0 if model.kind != "constant" else float(e0 @ e0)
-        return FaultEstimate(
+        est = FaultEstimate(
             hypothesis=model.hypothesis,
             kind=model.kind,
             label=model.label,
@@ -410,6 +525,7 @@ class FaultFit:
             iterations=its,
             at_bound=bool(best_t <= lo or best_t >= hi),
         )
+        return est, best_e
 
     def _settled(self, g: np.ndarray, e: np.ndarray, theta: float, std: float) -> float | None:
         """First window end after which the one-step estimate on every longer window stays
@@ -429,14 +545,27 @@ class FaultFit:
         return float(self.time[self.fit_index[min(k, m - 1)]])
 
     def rank(self, models: Sequence[FaultModel], *, iterations: int = 6) -> Ranking:
-        """Estimate every model; a hypothesis with several models keeps its best fit."""
-        best: dict[str, FaultEstimate] = {}
+        """Estimate every model; a hypothesis with several models keeps its best fit. Margins
+        are scaled by the correlation inflation of the direction to the best."""
+        best: dict[str, tuple[FaultEstimate, np.ndarray]] = {}
         for m in models:
-            est = self.estimate(m, iterations=iterations)
-            if m.hypothesis not in best or est.cost < best[m.hypothesis].cost:
-                best[m.hypothesis] = est
-        ordered = tuple(sorted(best.values(), key=lambda e: (e.cost, e.hypothesis)))
-        return Ranking(ordered, self.cost0, len(self.fit_index), tuple(self.names))
+            est, e = self._fit(m, iterations)
+            if m.hypothesis not in best or est.cost < best[m.hypothesis][0].cost:
+                best[m.hypothesis] = (est, e)
+        ordered = sorted(best.values(), key=lambda x: (x[0].cost, x[0].hypothesis))
+        scaled = tuple(self.scaled_margins([e for _, e in ordered]))
+        return Ranking(
+            tuple(x for x, _ in ordered), self.cost0, len(self.fit_index), tuple(self.names), scaled
+        )
+
+    def scaled_margins(self, vectors: Sequence[np.ndarray]) -> list[float]:
+        """Each fitted residual vector's cost above the first's, over ``kappa`` of the
+        difference (``vectors`` best first)."""
+        if not vectors:
+            return []
+        e1 = vectors[0]
+        c1 = float(e1 @ e1)
+        return [max(0.0, float(e @ e) - c1) / self.inflation(e - e1) for e in vectors]
 
 
 __all__ = [
@@ -447,6 +576,7 @@ __all__ = [
     "FaultModel",
     "NoiseLevel",
     "Ranking",
+    "ResidualCorrelation",
     "Verdict",
     "verdict",
 ]

@@ -115,7 +115,10 @@ def sensitivity_task(
     log = fly(scenario, draw.flight_seed)
     sens = emulate(fdi, log, calibration, scenario.fdi.thresholds)
     hyps = hypotheses(fdi.model, fdi.declared)
-    est = calibrate_estimation(fdi, log, replace(calibration, sensitivity=sens), scenario.fdi.thresholds, hyps)
+    est = calibrate_estimation(
+        fdi, log, replace(calibration, sensitivity=sens), scenario.fdi.thresholds, hyps,
+        model_error=scenario.fdi.parameter_error,
+    )  # fmt: skip
     return {"sensitivity": sens, "estimation": est}
 
 

@@ -15,15 +15,20 @@ The parameter is fitted by least squares over every residual on the window
 after the band and the sequential policy alike), with each residual tared over the
 ``REFERENCE`` seconds before ``t_a - LEAD`` and weighted by its noise level and correlation
 time (:class:`fdi.fault_estimation.FaultFit`). Hypotheses are ranked by their GLR cost; the
-verdict is the best one when its margin over the next reaches the *level*, otherwise the
+verdict is the best one when every other's margin, scaled by the residuals' noise
+correlation, reaches the *level* and its raw margin the model-error floor; otherwise the
 ambiguity set with the margins.
 
-The noise levels and the level are calibrated once per FDI unit, on its first fault-free
-calibration flight (:func:`calibrate_estimation`): the residuals' spread over the fit windows
-of several pseudo alarms, and the largest margin by which a wrong hypothesis beat the true
-one (or any hypothesis beat the others without a fault) when the binding's reference faults
-are emulated there (sensor biases of ``fault_size``; components as ``emulate`` says),
-ranked in the linearised fit.
+The noise levels, their correlation and the level are calibrated once per FDI unit, on its
+first fault-free calibration flight (:func:`calibrate_estimation`): the residuals' spread over
+the fit windows of several pseudo alarms, and the largest scaled margin by which a wrong
+hypothesis beat the true one (or any hypothesis beat the others without a fault) when the
+binding's reference faults are emulated there (sensor biases of ``fault_size``; components as
+``emulate`` says), ranked in the linearised fit. The model-error floor is ``e^2`` of what the
+best hypothesis explains, with ``e`` the unit's parameter error margin
+(:func:`fdi.fault_estimation.verdict`): a winding resistance and a voltage-sensor bias both
+shift the back-EMF by about ``I dR``, and at a steady current they differ by less than what
+10 % parameter errors leave unexplained.
 
 References
 ----------
@@ -43,7 +48,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fdi.errors import AnalysisError
-from fdi.fault_estimation import FaultFit, FaultModel, NoiseLevel, Ranking, verdict
+from fdi.fault_estimation import FaultFit, FaultModel, NoiseLevel, Ranking, ResidualCorrelation, verdict
 from fdi.identify import autocorrelation_time
 from testbed.errors import ScenarioError
 
@@ -117,6 +122,11 @@ def _noise(cal: Calibration) -> dict[str, NoiseLevel]:
     return {n: NoiseLevel(float(s), float(t)) for n, (s, t) in cal.estimation.get("noise", {}).items()}
 
 
+def _correlation(cal: Calibration) -> ResidualCorrelation | None:
+    c = cal.estimation.get("correlation")
+    return ResidualCorrelation.from_json(c) if c else None
+
+
 def _pseudo_alarms(time: np.ndarray, live_from: float) -> list[float]:
     lo = live_from + REFERENCE + LEAD
     hi = float(time[-1]) - WINDOW
@@ -157,9 +167,12 @@ def calibrate_estimation(
     cal: Calibration,
     policy: ThresholdPolicy,
     hyps: Sequence[Hypothesis],
+    *,
+    model_error: float,
 ) -> dict[str, Any]:
-    """The estimation block of a calibration: noise levels and the margin level (module
-    docstring), from a fault-free calibration flight of the unit."""
+    """The estimation block of a calibration: noise levels, their correlation, the margin
+    level and the model error (module docstring), from a fault-free calibration flight of
+    the unit; ``model_error`` is the unit's parameter error margin."""
     models = fault_models(fdi)
     times = _pseudo_alarms(np.asarray(log.time), policy.live_from)
     if not times or not models:
@@ -167,6 +180,7 @@ def calibrate_estimation(
             "noise": {},
             "level": math.inf,
             "trials": [],
+            "model_error": model_error,
             "note": "flight too short to calibrate estimation",
         }
     sig = fdi.binding.signals_from(log, fdi.bank.inputs)
@@ -174,6 +188,7 @@ def calibrate_estimation(
     angles = fdi.angle_residuals
     usable = [n for n, c in cal.residuals.items() if not c.excluded]
     noise: dict[str, list[float]] = {}
+    normalised: dict[str, np.ndarray] = {}
     for n in usable:
         parts = []
         for ta in times:
@@ -190,7 +205,9 @@ def calibrate_estimation(
         if std > 0:
             tau = float(np.median([autocorrelation_time(p) for p in parts]))
             noise[n] = [std, tau]
+            normalised[n] = allx / std
     levels = {n: NoiseLevel(s, t) for n, (s, t) in noise.items()}
+    corr = ResidualCorrelation.estimate(normalised)
     sigs = signatures(hyps, fdi.sensitivity)
     flat = [m for ms in models.values() for m in ms]
     trials: list[dict[str, Any]] = []
@@ -199,14 +216,14 @@ def calibrate_estimation(
         fit = FaultFit(
             fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, ta + WINDOW),
             reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
+            correlation=corr,
         )  # fmt: skip
         # fault-free: how decisively does noise alone pick a hypothesis?
         ff = _Linear(fit, flat).ranking(fit.base, list(models))
         if len(ff) >= 2:
-            worst = max(worst, ff[1][1] - ff[0][1])
-            trials.append(
-                {"alarm": ta, "truth": None, "best": ff[0][0], "margin": round(ff[1][1] - ff[0][1], 3)}
-            )
+            m = min(fit.scaled_margins([v for _, _, v in ff])[1:])
+            worst = max(worst, m)
+            trials.append({"alarm": ta, "truth": None, "best": ff[0][0], "margin": round(m, 3)})
         if i != len(times) // 2:
             continue
         # emulated reference faults at the middle pseudo alarm, ranked as a run ranks them
@@ -229,11 +246,12 @@ def calibrate_estimation(
             emulated = FaultFit(
                 data[0], log.time, data[1], onset=ta - LEAD, window=(ta, ta + WINDOW),
                 reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE, tare=tare,
+                correlation=corr,
             )  # fmt: skip
-            ranked = emulated.rank([m for g in pool for m in models[g]], iterations=3).estimates
-            cost = {e.hypothesis: e.cost for e in ranked}
-            wrong = min((c for g, c in cost.items() if g != h), default=math.inf)
-            confident_error = max(0.0, cost[h] - wrong)
+            ranking = emulated.rank([m for g in pool for m in models[g]], iterations=3)
+            ranked = ranking.estimates
+            # by how much (scaled) the best wrong hypothesis beat the true one
+            confident_error = ranking.margins()[h] if ranked[0].hypothesis != h else 0.0
             worst = max(worst, confident_error)
             trials.append(
                 {
@@ -241,14 +259,17 @@ def calibrate_estimation(
                     "truth": h,
                     "best": ranked[0].hypothesis,
                     "pool": len(pool),
-                    "margin": round(ranked[1].cost - ranked[0].cost, 3) if len(ranked) > 1 else None,
+                    "margin": round(ranking.margin(), 3) if len(ranked) > 1 else None,
                     "confident_error": round(confident_error, 3),
                 }
             )
     level = max(MIN_LEVEL, worst)
     return {
         "noise": noise,
+        "correlation": corr.to_json(),
+        "effective_residuals": round(corr.effective(), 3),
         "level": level,
+        "model_error": model_error,
         "trials": trials,
         "window": {"reference": REFERENCE, "lead": LEAD, "fit": WINDOW},
     }
@@ -291,17 +312,19 @@ class _Linear:
             g = (fit.evaluate(m, targets, theta1) - fit.base - d0) / (theta1 - theta0)
             self.effects.setdefault(m.hypothesis, []).append((d0, g))
 
-    def ranking(self, observed: np.ndarray, pool: Sequence[str]) -> list[tuple[str, float]]:
+    def ranking(self, observed: np.ndarray, pool: Sequence[str]) -> list[tuple[str, float, np.ndarray]]:
+        """(hypothesis, cost, fitted residual vector), best first."""
         out = []
         for h in pool:
-            best = math.inf
+            best: tuple[float, np.ndarray] | None = None
             for d0, g in self.effects.get(h, ()):
                 a = observed + d0
                 gg = float(g @ g)
-                c = float(a @ a) - (float(g @ a) ** 2 / gg if gg > 0 else 0.0)
-                best = min(best, c)
-            if math.isfinite(best):
-                out.append((h, best))
+                e = a - g * (float(g @ a) / gg) if gg > 0 else a
+                if best is None or float(e @ e) < best[0]:
+                    best = (float(e @ e), e)
+            if best is not None:
+                out.append((h, best[0], best[1]))
         return sorted(out, key=lambda x: (x[1], x[0]))
 
 
@@ -317,18 +340,27 @@ class EstimatedIsolation:
     window: tuple[float, float] | None
     note: str = ""
     structural: Isolation | None = None  #: the structural isolation it started from
+    floor: float = 0.0  #: the model-error floor of the raw margins
 
     def to_json(self) -> dict[str, Any]:
         r = self.ranking
         best = r.estimates[0] if r and r.estimates else None
+        margins = r.margins() if r else {}
+        raw = r.raw_margins() if r else {}
         return {
             "level": self.level if math.isfinite(self.level) else None,
+            "floor": round(self.floor, 3),
             "window_s": list(self.window) if self.window else None,
             "pool": list(self.pool),
             "unestimated": list(self.unestimated),
             "margin": (round(r.margin(), 3) if r and math.isfinite(r.margin()) else None),
             "best": best.to_json() if best else None,
-            "estimates": [e.to_json() for e in r.estimates] if r else [],
+            "estimates": [
+                {**e.to_json(), "margin": round(margins[e.hypothesis], 3), "raw_margin": round(raw[e.hypothesis], 3)}
+                for e in r.estimates
+            ]
+            if r
+            else [],
             "note": self.note,
             "structural": list(self.structural.candidates) if self.structural else None,
         }
@@ -381,9 +413,10 @@ def estimate_isolation(
     fit = FaultFit(
         fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, t_end), reference=REFERENCE,
         noise=_noise(cal), wrap=sorted(fdi.angle_residuals), decimate=DECIMATE,
+        correlation=_correlation(cal),
     )  # fmt: skip
     ranking = fit.rank([m for h in estimable for m in models[h]])
-    v = verdict(ranking, level)
+    v = verdict(ranking, level, model_error=float(cal.estimation.get("model_error", 0.0)))
     by_name = {h.name: h for h in hyps}
     chosen = v.candidates
     settled = max(
@@ -397,7 +430,9 @@ def estimate_isolation(
         rule="estimated" if v.unique else "ambiguous",
         history=(*fallback.history, (float(settled), chosen)),
     )
-    return EstimatedIsolation(iso, ranking, tuple(pool), unestimated, level, (ta, t_end), structural=fallback)
+    return EstimatedIsolation(
+        iso, ranking, tuple(pool), unestimated, level, (ta, t_end), structural=fallback, floor=v.floor
+    )
 
 
 __all__ = [

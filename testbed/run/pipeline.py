@@ -215,7 +215,10 @@ def calibration_for(
     sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
     params = dict(fdi.parameters) if ident is not None else {}
     cal = replace(cal, sensitivity=sens, parameters=params, identification=report)
-    est = calibrate_estimation(fdi, first, cal, scenario.fdi.thresholds, hypotheses(fdi.model, fdi.declared))
+    est = calibrate_estimation(
+        fdi, first, cal, scenario.fdi.thresholds, hypotheses(fdi.model, fdi.declared),
+        model_error=scenario.fdi.parameter_error,
+    )  # fmt: skip
     if progress:
         progress(f"fault estimation: margin level {est['level']:.1f} from {len(est['trials'])} trials")
     cal = replace(cal, estimation=est)

@@ -226,11 +226,14 @@ def human_summary(s: dict[str, Any]) -> str:
         est = iso.get("estimation") or {}
         for e in est.get("estimates", [])[:4]:
             mark = "*" if e["hypothesis"] in iso["hypotheses"] else " "
-            margin = e["cost"] - est["estimates"][0]["cost"] if e["cost"] is not None else float("nan")
+            margin = e["margin"]
             settled = f", settled at {e['settled_s']:.2f} s" if e["settled_s"] is not None else ""
             lines.append(f"   {mark}{e['hypothesis']:<16} {e['text']}{settled} (margin {margin:.1f})")
         if est.get("level") is not None and est.get("estimates"):
-            lines.append(f"    margin level {est['level']:.1f}; not estimated: {', '.join(est['unestimated']) or '-'}")
+            lines.append(
+                f"    margin level {est['level']:.1f} (scaled), model-error floor {est['floor']:.1f} (raw); "
+                f"not estimated: {', '.join(est['unestimated']) or '-'}"
+            )
     v = s["verdict"]
     lines.append(
         f"  verdict: {'PASS' if v['pass'] else 'FAIL'} ({v['expected']}){': ' + v['reason'] if v['reason'] else ''}"
