@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from fdi.errors import AnalysisError
-from fdi.fault_estimation import FaultFit, FaultModel, NoiseLevel, verdict
+from fdi.fault_estimation import FaultFit, FaultModel, NoiseLevel, ResidualCorrelation, verdict
 from fdi.identify import autocorrelation_time
 from fdi.mso import mso_sets
 from fdi.numeric import ResidualBank
@@ -91,3 +91,55 @@ def test_a_parameter_the_bank_cannot_express_is_a_clear_error(motor) -> None:
         FaultModel("s", "offset", ("yi",), 0.1)  # type: ignore[arg-type]
     with pytest.raises(AnalysisError, match="empty window"):
         FaultFit(bank, t, sig, onset=ONSET, window=(25.0, 20.0), reference=5.0, noise=noise)
+
+
+def test_the_correlation_of_duplicated_residuals_counts_them_once() -> None:
+    rng = np.random.default_rng(3)
+    z, w = rng.standard_normal(4000), rng.standard_normal(4000)
+    same = ResidualCorrelation.estimate({"a": z, "b": 2.0 * z + 1.0})
+    assert same.effective() == pytest.approx(1.0, abs=1e-9)
+    indep = ResidualCorrelation.estimate({"a": z, "b": w})
+    assert indep.effective() == pytest.approx(2.0, abs=0.01)
+    # an unknown residual is uncorrelated; round trip through JSON
+    assert np.array_equal(same.sub(["b", "x"]), np.eye(2))
+    again = ResidualCorrelation.from_json(same.to_json())
+    assert again.names == ("a", "b") and again.matrix[0, 1] == pytest.approx(1.0)
+    with pytest.raises(AnalysisError, match="2x2 matrix"):
+        ResidualCorrelation(("a", "b"), np.eye(3))
+
+
+def test_correlated_residuals_widen_the_interval_and_shrink_the_margin(motor) -> None:
+    bank, t, sig, noise = motor
+    healthy = bank.run(t, sig)
+    live = t > 5.0
+    corr = ResidualCorrelation.estimate(
+        {n: np.asarray(healthy[n])[live] for n in bank.names if np.isfinite(healthy[n][live]).all()}
+    )
+    assert corr.effective() < len(corr.names)  # the DC motor's residuals share its sensors
+    faulty = dict(sig)
+    faulty["yi"] = np.where(t >= ONSET, sig["yi"] + 0.2, sig["yi"])
+    kw = {"onset": ONSET, "window": (ONSET + 0.5, 25.0), "reference": 5.0, "noise": noise}
+    plain = FaultFit(bank, t, faulty, **kw).rank(_models(sig))
+    scaled = FaultFit(bank, t, faulty, correlation=corr, **kw).rank(_models(sig))
+    assert scaled.estimates[0].hypothesis == plain.estimates[0].hypothesis == "sensor:yi"
+    assert scaled.estimates[0].value == plain.estimates[0].value
+    assert scaled.estimates[0].std >= plain.estimates[0].std
+    assert scaled.margin() <= plain.margin()
+    assert scaled.raw_margins() == plain.raw_margins()
+
+
+def test_a_margin_inside_the_model_error_floor_is_ambiguous(motor) -> None:
+    bank, t, sig, noise = motor
+    faulty = dict(sig)
+    faulty["yi"] = np.where(t >= ONSET, sig["yi"] + 0.2, sig["yi"])
+    fit = FaultFit(bank, t, faulty, onset=ONSET, window=(ONSET + 0.5, 25.0), reference=5.0, noise=noise)
+    ranking = fit.rank(_models(sig))
+    second = ranking.estimates[1].hypothesis
+    share = ranking.raw_margins()[second] / ranking.explained()  # what the runner-up leaves out
+    assert 0 < share < 1
+    exact = verdict(ranking, level=25.0, model_error=0.0)
+    assert exact.unique and exact.floor == 0.0
+    # parameters known only to sqrt(2 share): the runner-up is within model error
+    loose = verdict(ranking, level=25.0, model_error=float(np.sqrt(2 * share)))
+    assert not loose.unique and {"sensor:yi", second} <= set(loose.candidates)
+    assert loose.floor == pytest.approx(2 * ranking.raw_margins()[second])

@@ -48,7 +48,10 @@ def test_campaign_unit_equals_the_single_run_pipeline_on_the_same_flights(tmp_pa
     cal = calibrate_from(flights, base.fdi.thresholds, key=stored["key"])
     sens = emulate(fdi, logs[0], cal, base.fdi.thresholds)
     hyps = hypotheses(fdi.model, fdi.declared)
-    est = calibrate_estimation(fdi, logs[0], replace(cal, sensitivity=sens), base.fdi.thresholds, hyps)
+    est = calibrate_estimation(
+        fdi, logs[0], replace(cal, sensitivity=sens), base.fdi.thresholds, hyps,
+        model_error=unit.parameter_error,
+    )  # fmt: skip
     cal = replace(cal, sensitivity=sens, estimation=est)
 
     from_campaign = Calibration.from_json(stored)
