@@ -30,12 +30,21 @@ best hypothesis explains, with ``e`` the unit's parameter error margin
 shift the back-EMF by about ``I dR``, and at a steady current they differ by less than what
 10 % parameter errors leave unexplained.
 
+An ambiguity set is narrowed by the structural rules' own evidence when they used any (rule
+``confirmed`` or ``consistent``: the hypothesis's emulated first responders fired, in the
+right direction, or at least none that should have fired stayed silent): the verdict is
+then the members of the set the rules keep (rule ``estimated-structural``). In
+consistency-based diagnosis a hypothesis is a diagnosis only if no test rejects it (Reiter
+1987); the estimation and the first-responder test are two such tests. The estimation
+block of the result keeps the full ranking and its margins.
+
 References
 ----------
 M. Basseville and I. Nikiforov, *Detection of Abrupt Changes: Theory and Application*,
 Prentice Hall, 1993 (the GLR test and isolation among fault hypotheses).
 R. Isermann, *Fault-Diagnosis Systems*, Springer, 2006, Ch. 10 (parameter estimation for
 fault diagnosis).
+R. Reiter, "A theory of diagnosis from first principles", Artificial Intelligence 32(1), 1987.
 """
 
 from __future__ import annotations
@@ -341,6 +350,7 @@ class EstimatedIsolation:
     note: str = ""
     structural: Isolation | None = None  #: the structural isolation it started from
     floor: float = 0.0  #: the model-error floor of the raw margins
+    ambiguity: tuple[str, ...] = ()  #: the estimation's verdict before the structural rules
 
     def to_json(self) -> dict[str, Any]:
         r = self.ranking
@@ -363,6 +373,8 @@ class EstimatedIsolation:
             else [],
             "note": self.note,
             "structural": list(self.structural.candidates) if self.structural else None,
+            "structural_rule": self.structural.rule if self.structural else None,
+            "ambiguity": list(self.ambiguity),
         }
 
 
@@ -419,6 +431,11 @@ def estimate_isolation(
     v = verdict(ranking, level, model_error=float(cal.estimation.get("model_error", 0.0)))
     by_name = {h.name: h for h in hyps}
     chosen = v.candidates
+    rule = "estimated" if v.unique else "ambiguous"
+    if not v.unique and fallback.rule in ("confirmed", "consistent"):
+        kept = tuple(c for c in chosen if c in fallback.candidates)
+        if kept and len(kept) < len(chosen):
+            chosen, rule = kept, ("estimated-structural" if len(kept) == 1 else "ambiguous")
     settled = max(
         (e.settled for e in ranking.estimates if e.hypothesis in chosen and e.settled), default=t_end
     )
@@ -427,12 +444,13 @@ def estimate_isolation(
         equations=tuple(sorted({e for c in chosen for e in by_name[c].equations}, key=_eq_key)),
         components=tuple(sorted({by_name[c].component for c in chosen})),
         time=float(settled),
-        rule="estimated" if v.unique else "ambiguous",
+        rule=rule,
         history=(*fallback.history, (float(settled), chosen)),
     )
     return EstimatedIsolation(
-        iso, ranking, tuple(pool), unestimated, level, (ta, t_end), structural=fallback, floor=v.floor
-    )
+        iso, ranking, tuple(pool), unestimated, level, (ta, t_end), structural=fallback, floor=v.floor,
+        ambiguity=v.candidates,
+    )  # fmt: skip
 
 
 __all__ = [

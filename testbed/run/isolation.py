@@ -75,7 +75,9 @@ class Isolation:
     equations: tuple[str, ...]  #: structural faults of the candidates
     components: tuple[str, ...]
     time: float | None  #: when the candidate set settled [s]
-    rule: str  #: "confirmed", "consistent", "structural" or "best-cover"; "" if no alarm
+    #: "confirmed", "consistent", "structural" or "best-cover"; after fault estimation
+    #: "estimated", "ambiguous" or "estimated-structural" (testbed.run.estimation); "" if no alarm
+    rule: str
     history: tuple[tuple[float, tuple[str, ...]], ...]  #: (time, candidates) at every change
 
 

@@ -224,6 +224,11 @@ def human_summary(s: dict[str, Any]) -> str:
         )
         lines.append(f"    candidate equations: {', '.join(iso['candidates'])}")
         est = iso.get("estimation") or {}
+        if iso["rule"] == "estimated-structural":
+            lines.append(
+                f"    estimation alone: {', '.join(est['ambiguity'])}; the structural rules "
+                f"({est['structural_rule']}) keep {', '.join(iso['hypotheses'])}"
+            )
         for e in est.get("estimates", [])[:4]:
             mark = "*" if e["hypothesis"] in iso["hypotheses"] else " "
             margin = e["margin"]
