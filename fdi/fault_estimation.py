@@ -50,6 +50,12 @@ independent; with the residuals' correlation matrix ``R`` (calibrated on fault-f
   ``J_0 - J_1`` unexplained. :func:`verdict` keeps in the ambiguity set every hypothesis whose
   margin is below ``delta^2 (J_0 - J_1)`` (``model_error``).
 
+For a ``scale`` hypothesis the parameters it scales are themselves known only to a relative
+standard deviation ``s`` (a parameter error margin ``e`` drawn uniformly: ``s = e / sqrt(3)``),
+and a fitted factor ``1 + sign theta`` absorbs that error: :func:`with_parameter_uncertainty`
+adds ``s |1 + sign theta|`` to the interval in quadrature. The other parameters' errors are not
+in the interval.
+
 The estimate *settles* at the first window end after which the estimate on every longer
 window stays within its interval.
 
@@ -70,7 +76,7 @@ from __future__ import annotations
 import fnmatch
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -314,6 +320,23 @@ def verdict(ranking: Ranking, level: float, *, model_error: float = 0.0) -> Verd
         if e is best or margins[e.hypothesis] < level or raw[e.hypothesis] < floor
     )
     return Verdict(best.hypothesis, len(cand) == 1, cand, margins, level, floor)
+
+
+def with_parameter_uncertainty(
+    ranking: Ranking, models: Sequence[FaultModel], relative_std: float
+) -> Ranking:
+    """``ranking`` with each ``scale`` estimate's standard deviation widened by the relative
+    uncertainty ``relative_std`` of the parameters it scales (module docstring)."""
+    if not relative_std > 0:
+        return ranking
+    sign = {(m.hypothesis, m.kind): m.sign for m in models}
+    out = []
+    for e in ranking.estimates:
+        sg = sign.get((e.hypothesis, e.kind))
+        if e.kind == "scale" and sg is not None and math.isfinite(e.value):
+            e = replace(e, std=math.hypot(e.std, relative_std * abs(1.0 + sg * e.value)))
+        out.append(e)
+    return replace(ranking, estimates=tuple(out))
 
 
 def _wrap(x: np.ndarray) -> np.ndarray:
@@ -579,4 +602,5 @@ __all__ = [
     "ResidualCorrelation",
     "Verdict",
     "verdict",
+    "with_parameter_uncertainty",
 ]

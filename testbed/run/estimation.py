@@ -57,7 +57,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from fdi.errors import AnalysisError
-from fdi.fault_estimation import FaultFit, FaultModel, NoiseLevel, Ranking, ResidualCorrelation, verdict
+from fdi.fault_estimation import (
+    FaultFit,
+    FaultModel,
+    NoiseLevel,
+    Ranking,
+    ResidualCorrelation,
+    verdict,
+    with_parameter_uncertainty,
+)
 from fdi.identify import autocorrelation_time
 from testbed.errors import ScenarioError
 
@@ -427,8 +435,10 @@ def estimate_isolation(
         noise=_noise(cal), wrap=sorted(fdi.angle_residuals), decimate=DECIMATE,
         correlation=_correlation(cal),
     )  # fmt: skip
-    ranking = fit.rank([m for h in estimable for m in models[h]])
-    v = verdict(ranking, level, model_error=float(cal.estimation.get("model_error", 0.0)))
+    flat = [m for h in estimable for m in models[h]]
+    e = float(cal.estimation.get("model_error", 0.0))
+    ranking = with_parameter_uncertainty(fit.rank(flat), flat, e / math.sqrt(3.0))
+    v = verdict(ranking, level, model_error=e)
     by_name = {h.name: h for h in hyps}
     chosen = v.candidates
     rule = "estimated" if v.unique else "ambiguous"

@@ -6,7 +6,14 @@ import numpy as np
 import pytest
 
 from fdi.errors import AnalysisError
-from fdi.fault_estimation import FaultFit, FaultModel, NoiseLevel, ResidualCorrelation, verdict
+from fdi.fault_estimation import (
+    FaultFit,
+    FaultModel,
+    NoiseLevel,
+    ResidualCorrelation,
+    verdict,
+    with_parameter_uncertainty,
+)
 from fdi.identify import autocorrelation_time
 from fdi.mso import mso_sets
 from fdi.numeric import ResidualBank
@@ -143,3 +150,17 @@ def test_a_margin_inside_the_model_error_floor_is_ambiguous(motor) -> None:
     loose = verdict(ranking, level=25.0, model_error=float(np.sqrt(2 * share)))
     assert not loose.unique and {"sensor:yi", second} <= set(loose.candidates)
     assert loose.floor == pytest.approx(2 * ranking.raw_margins()[second])
+
+
+def test_a_scaled_parameter_known_to_ten_percent_widens_its_interval(motor) -> None:
+    bank, t, sig, noise = motor
+    winding = FaultModel("winding", "scale", ("R",), 0.1, label="R increase")
+    fit = FaultFit(bank, t, sig, onset=ONSET, window=(ONSET + 0.5, 25.0), reference=5.0, noise=noise)
+    ranking = fit.rank([winding, *_models(sig)[:2]])
+    wide = with_parameter_uncertainty(ranking, [winding], 0.1 / np.sqrt(3))
+    for a, b in zip(ranking.estimates, wide.estimates, strict=True):
+        if a.hypothesis == "winding":
+            assert b.std == pytest.approx(np.hypot(a.std, 0.1 / np.sqrt(3) * abs(1 + a.value)))
+        else:
+            assert b == a  # a sensor bias does not scale a parameter
+    assert with_parameter_uncertainty(ranking, [winding], 0.0) is ranking
