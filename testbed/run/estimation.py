@@ -362,7 +362,9 @@ class EstimatedIsolation:
 
     def to_json(self) -> dict[str, Any]:
         r = self.ranking
-        best = r.estimates[0] if r and r.estimates else None
+        # the estimate of the verdict: the best-ranked hypothesis among the candidates
+        chosen = [e for e in r.estimates if e.hypothesis in self.isolation.candidates] if r else []
+        best = chosen[0] if chosen else (r.estimates[0] if r and r.estimates else None)
         margins = r.margins() if r else {}
         raw = r.raw_margins() if r else {}
         return {
