@@ -8,7 +8,13 @@ A model ``<name>.yaml`` ships with ``<name>.binding.yaml`` beside it. It declare
 * ``components``: each physical component's equations, the truth faults that act on it
   and how its fault is emulated (scaled FDI parameters, or a jammed input);
 * ``groups``: the component of every other fault-susceptible equation, by model group;
-* ``angle_residuals``, ``exact_parameter_groups`` and the ``highlight`` residual.
+* ``angle_residuals``, ``exact_parameter_groups`` and the ``highlight`` residual;
+* ``logs`` (optional): how recorded flight logs feed the model (:class:`LogMap`): per log
+  format, its reader, time column and, for each known variable, the column, its unit, a scale
+  and the validity limits of the channel; the threshold policy of replays and the prior
+  standard deviations of the parameters identified on fault-free logs. A binding with
+  ``logs`` and no ``aircraft`` belongs to a model of a real aircraft, replayed only
+  (``testbed replay``).
 
 :func:`load_binding` parses it once into a frozen :class:`ModelBinding` and checks it
 against the model and the aircraft: every known variable bound, every channel in the
@@ -22,15 +28,18 @@ from __future__ import annotations
 import fnmatch
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Literal
 
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
 from testbed.fields import CONFIG, Spec, check_fields
 
 from .loader import build, read_document
+from .scenario import ThresholdPolicy
 
 if TYPE_CHECKING:  # pragma: no cover
+    from collections.abc import Callable
+
     from fdi.model import StructuralModel
     from testbed.truth.faults import FaultSpec
 
@@ -103,20 +112,175 @@ class Highlight:
     closest_to: tuple[str, ...] = ()
 
 
+# --------------------------------------------------------------------------- recorded logs
+
+LogReader = Literal["csv", "parquet", "ulog", "alfa"]
+TimeUnit = Literal["s", "ms", "us", "ns", "utc"]
+
+
+@dataclass(frozen=True)
+class LogTime:
+    """The time column of a log: seconds (or ms, us, ns) or UTC text (``2018-07-18 19:56:50.9``).
+
+    For a PX4 ULog the column is the topic's ``timestamp`` field (microseconds).
+    """
+
+    __pydantic_config__ = CONFIG
+    column: str
+    unit: TimeUnit = "s"
+
+
+@dataclass(frozen=True)
+class LogSignal:
+    """One known variable read from a log column.
+
+    The value the model sees is ``scale * convert(column) + offset``, where ``convert`` maps
+    the column's ``unit`` onto the model variable's unit (``deg`` -> ``rad``, ``cm/s`` ->
+    ``m/s``; a unit the table does not know must equal the model's). With ``derivative`` the
+    variable is the rate of the column: the causal difference of its consecutive samples
+    (``angle``: differences wrapped to (-pi, pi]). ``range``, ``max_rate`` and ``frozen`` are
+    the channel's validity limits, in the model's unit: values outside ``range``, jumps
+    faster than ``max_rate`` per second, a value unchanged for ``frozen`` seconds while new
+    samples arrive.
+    """
+
+    __pydantic_config__ = CONFIG
+    column: str
+    unit: str = ""
+    scale: Annotated[float, Spec(doc="factor after the unit conversion")] = 1.0
+    offset: Annotated[float, Spec(unit="model unit")] = 0.0
+    derivative: bool = False
+    angle: bool = False
+    range: tuple[float, float] | None = None
+    max_rate: Annotated[float | None, Spec(gt=0, unit="model unit / s")] = None
+    frozen: Annotated[float | None, Spec(gt=0, unit="s")] = None
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        if self.scale == 0:
+            raise ScenarioError("scale must not be 0")
+        if self.range is not None and not self.range[0] < self.range[1]:
+            raise ScenarioError(f"range must be [low, high] with low < high, got {list(self.range)}")
+
+
+@dataclass(frozen=True)
+class LogFormat:
+    """One kind of log file: its reader, time column, known variables and ground truth.
+
+    ``fault`` names the column of the fault ground truth, if the log has one (zero before
+    the onset, non-zero from it). ``rate`` [Hz] is the common rate the asynchronous columns
+    are resampled to (default: the log's own time stamps when every column shares them, else
+    the median rate of its fastest column). A sample older than ``gap`` times its column's
+    median sampling period is a gap: the value is unknown there, not held.
+    """
+
+    __pydantic_config__ = CONFIG
+    time: LogTime
+    signals: dict[str, LogSignal]
+    reader: LogReader = "csv"
+    fault: str | None = None
+    rate: Annotated[float | None, Spec(gt=0, le=10_000, unit="Hz")] = None
+    gap: Annotated[float, Spec(gt=1, le=1000, doc="in median sampling periods")] = 3.0
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        if not self.signals:
+            raise ScenarioError("a log format needs at least one signal")
+
+
+@dataclass(frozen=True)
+class LogIdentify:
+    """What a replay's calibration identifies on fault-free logs (:func:`fdi.identify.identify`).
+
+    ``prior_std`` maps parameters to the standard deviation of their prior (the model's
+    parameter file holds the prior means); ``residuals`` restricts the fit to some
+    residuals (equations by their residual equation); ``skip`` leaves out the first seconds of
+    every segment.
+    """
+
+    __pydantic_config__ = CONFIG
+    prior_std: dict[str, Annotated[float, Spec(ge=0)]] = field(default_factory=dict)
+    residuals: tuple[str, ...] | None = None
+    skip: Annotated[float, Spec(ge=0, unit="s")] = 0.0
+    max_shift: Annotated[float, Spec(gt=0, doc="in prior standard deviations")] = 3.0
+
+
+@dataclass(frozen=True)
+class LogMap:
+    """How recorded logs feed the model: the log formats, the replay threshold policy and the
+    identification of the parameters on fault-free logs."""
+
+    __pydantic_config__ = CONFIG
+    formats: dict[str, LogFormat]
+    thresholds: ThresholdPolicy = field(default_factory=ThresholdPolicy)
+    identify: LogIdentify = field(default_factory=LogIdentify)
+    frozen: Annotated[float, Spec(gt=0, unit="s", doc="default frozen-value limit")] = 5.0
+
+    def __post_init__(self) -> None:
+        if not self.formats:
+            raise ScenarioError("logs.formats needs at least one log format")
+
+    def check(self, model: StructuralModel, fail: Callable[[str, str], ScenarioError]) -> None:
+        """Check every format against ``model`` (variables known, units convertible)."""
+        from testbed.replay.units import conversion, rate_of
+
+        knowns = tuple(model.knowns)
+        sym = model.symbolic
+        for name, fmt in self.formats.items():
+            if fmt.fault is not None and fmt.fault in {s.column for s in fmt.signals.values()}:
+                raise fail(f"logs.formats.{name}.fault", f"column '{fmt.fault}' is also a model signal")
+            for var, sig in fmt.signals.items():
+                where = f"logs.formats.{name}.signals.{var}"
+                if var not in knowns:
+                    raise fail(
+                        where, f"'{var}' is not a known variable of model '{model.name}'{did_you_mean(var, knowns)}"
+                    )
+                declared = sym.variables[var].unit if sym is not None and var in sym.variables else ""
+                target = declared
+                if sig.derivative:
+                    base = rate_of(declared)
+                    if base is None:
+                        raise fail(
+                            f"{where}.derivative",
+                            f"'{var}' is in '{declared or '-'}', not a rate: it cannot be a column's derivative",
+                        )
+                    target = base
+                if conversion(sig.unit, target) is None:
+                    raise fail(
+                        f"{where}.unit",
+                        f"'{sig.unit or '-'}' cannot be converted to '{target or '-'}'"
+                        + (f" (the unit whose rate is '{declared}')" if sig.derivative else "")
+                        + f", the unit model '{model.name}' declares for '{var}'",
+                    )
+        params = tuple(sym.parameters) if sym is not None else ()
+        for p in self.identify.prior_std:
+            if p not in params:
+                raise fail(
+                    "logs.identify.prior_std",
+                    f"'{p}' is not a parameter of model '{model.name}'{did_you_mean(p, params)}",
+                )
+        eqs = model.eq_index
+        for e in self.identify.residuals or ():
+            if e not in eqs:
+                raise fail("logs.identify.residuals", f"'{e}' is not an equation of '{model.name}'{did_you_mean(e, eqs)}")
+
+
 @dataclass(frozen=True)
 class ModelBinding:
     """A model's binding file, parsed and checked (see the module docstring)."""
 
     __pydantic_config__ = CONFIG
     model: str
-    aircraft: str
-    signals: dict[str, Signal]
+    aircraft: str | None = None  #: the truth aircraft; None for a model of a real aircraft (logs only)
+    signals: dict[str, Signal] = field(default_factory=dict)
     sensors: dict[str, SensorEntry] = field(default_factory=dict)
     components: dict[str, Component] = field(default_factory=dict)
     groups: dict[str, str] = field(default_factory=dict)
     angle_residuals: tuple[str, ...] = ()
     exact_parameter_groups: tuple[str, ...] = ()
     highlight: Highlight | None = None
+    logs: LogMap | None = None
     source: str = field(default="", init=False, compare=False)  #: the file it was read from
 
     # ----------------------------------------------------------------- lookups
@@ -165,7 +329,8 @@ class ModelBinding:
 
     # ----------------------------------------------------------------- checks
     def check(self, model: StructuralModel) -> None:
-        """Check the binding against ``model`` and the truth aircraft's flight log.
+        """Check the binding against ``model``, the truth aircraft's flight log and, with
+        ``logs``, the log formats.
 
         Raises
         ------
@@ -182,8 +347,15 @@ class ModelBinding:
 
         if self.model != model.name:
             raise fail("model", f"binds model '{self.model}', but the model file is '{model.name}'")
+        if self.aircraft is None and self.logs is None:
+            raise fail("aircraft", "a binding needs a truth aircraft, or logs (a model replayed on recorded logs)")
+        if self.aircraft is None and self.signals:
+            raise fail("signals", "bind truth-log channels only with an aircraft; recorded logs go under logs")
+        if self.logs is not None:
+            self.logs.check(model, fail)
         knowns = tuple(model.knowns)
-        for var in knowns:
+        truth = self.aircraft is not None
+        for var in knowns if truth else ():
             if var not in self.signals:
                 raise fail(
                     "signals", f"known variable '{var}' of model '{model.name}' is bound to no channel"
@@ -214,7 +386,15 @@ class ModelBinding:
         faults = set(model.faults)
         bound = {s.channel for s in self.signals.values()}
         for channel, entry in self.sensors.items():
-            if channel not in SENSOR_CHANNELS:
+            if not truth:
+                if channel not in knowns:
+                    raise fail(
+                        f"sensors.{channel}",
+                        f"not a known variable of '{model.name}' (without an aircraft, sensors are named by "
+                        f"their model variable){did_you_mean(channel, knowns)}",
+                    )
+                bound.add(channel)
+            elif channel not in SENSOR_CHANNELS:
                 raise fail(
                     f"sensors.{channel}", f"not a sensor channel{did_you_mean(channel, SENSOR_CHANNELS)}"
                 )
@@ -228,6 +408,8 @@ class ModelBinding:
                 )
         params = tuple(sym.parameters) if sym is not None else ()
         for name, comp in self.components.items():
+            if not truth and comp.faults:
+                raise fail(f"components.{name}.faults", "truth faults need an aircraft")
             for e in comp.equations:
                 if e not in faults:
                     raise fail(
@@ -324,8 +506,13 @@ def parse_binding(path: Path) -> ModelBinding:
     return b
 
 
-def load_binding(model: StructuralModel, model_file: Path, path: Path | None = None) -> ModelBinding:
+def load_binding(
+    model: StructuralModel, model_file: Path, path: Path | None = None, *, truth: bool = True
+) -> ModelBinding:
     """Read and check the binding of ``model`` (default: the file beside ``model_file``).
+
+    ``truth`` (the default) asks for a binding to a truth aircraft (a scenario flies it);
+    ``truth=False`` accepts a binding of recorded logs only (``testbed replay``).
 
     Raises
     ------
@@ -340,4 +527,9 @@ def load_binding(model: StructuralModel, model_file: Path, path: Path | None = N
         )
     b = parse_binding(p)
     b.check(model)
+    if truth and b.aircraft is None:
+        raise ScenarioError(
+            f"{p}: model '{model.name}' is bound to recorded logs only (no aircraft): it cannot fly a "
+            "scenario; replay its logs with `testbed replay`"
+        )
     return b
