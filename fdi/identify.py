@@ -206,6 +206,9 @@ class _Problem:
     def calibrate_weights(self, at_prior: dict[str, list[np.ndarray]]) -> None:
         """Scale and effective-sample weight of each usable residual, from the prior fit."""
         for n, parts in at_prior.items():
+            # a segment on which the residual is nowhere finite (a signal it reads is not
+            # logged there) does not count; its entries stay zero in the cost
+            parts = [p for p in parts if np.isfinite(p).any()]
             x = np.concatenate(parts) if parts else np.zeros(0)
             if len(x) == 0 or np.isfinite(x).mean() < 0.99:
                 continue

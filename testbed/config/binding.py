@@ -153,7 +153,7 @@ class LogSignal:
     angle: bool = False
     range: tuple[float, float] | None = None
     max_rate: Annotated[float | None, Spec(gt=0, unit="model unit / s")] = None
-    frozen: Annotated[float | None, Spec(gt=0, unit="s")] = None
+    frozen: Annotated[float | None, Spec(ge=0, unit="s", doc="0: never frozen")] = None
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -208,14 +208,17 @@ class LogIdentify:
 
 @dataclass(frozen=True)
 class LogMap:
-    """How recorded logs feed the model: the log formats, the replay threshold policy and the
-    identification of the parameters on fault-free logs."""
+    """How recorded logs feed the model: the log formats, the replay threshold policy, the
+    identification of the parameters on fault-free logs, and ``failures``: the failure types a
+    dataset labels (``engine``, ``aileron``) -> the binding's components they are a fault of
+    (for scoring and for the structural question which of them the logs can reveal)."""
 
     __pydantic_config__ = CONFIG
     formats: dict[str, LogFormat]
     thresholds: ThresholdPolicy = field(default_factory=ThresholdPolicy)
     identify: LogIdentify = field(default_factory=LogIdentify)
     frozen: Annotated[float, Spec(gt=0, unit="s", doc="default frozen-value limit")] = 5.0
+    failures: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not self.formats:
@@ -353,6 +356,13 @@ class ModelBinding:
             raise fail("signals", "bind truth-log channels only with an aircraft; recorded logs go under logs")
         if self.logs is not None:
             self.logs.check(model, fail)
+            for failure, comps in self.logs.failures.items():
+                for c in comps:
+                    if c not in self.components:
+                        raise fail(
+                            f"logs.failures.{failure}",
+                            f"'{c}' is not a component of the binding{did_you_mean(c, self.components)}",
+                        )
         knowns = tuple(model.knowns)
         truth = self.aircraft is not None
         for var in knowns if truth else ():

@@ -1,0 +1,271 @@
+"""One recorded flight, ready for the bank: its log files read, mapped, resampled and checked.
+
+    files --(log format of each: binding ``logs``)--> RawLog streams (per column)
+          --(log map: unit, scale, derivative)--> per known variable, in the model's unit
+          --(resample onto the first file's grid, no look-ahead)--> values, holds, gaps
+          --(validity monitor)--> NaN where a channel cannot be trusted
+
+Several files of one flight (the ALFA ``topics20hz`` and ``vfr_hud`` exports) are aligned on
+their absolute time stamps; time is counted from the first row of the first file. A variable
+two files provide is read from the first. A known variable no file provides is *not logged*:
+the residuals that need it are left out of this flight's bank, and the structural analysis of
+what the flight can show uses exactly the variables it logs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from fdi.errors import did_you_mean
+from testbed.config.binding import LogFormat, LogMap, LogSignal, LogTime, ModelBinding
+from testbed.errors import ScenarioError
+
+from .logs import RawLog, Stream, header, read_log
+from .resample import Resampled, resample, uniform_grid
+from .units import conversion, rate_of
+from .validity import ChannelValidity, check_channel
+
+SUFFIX_READERS = {".csv": ("csv", "alfa"), ".parquet": ("parquet",), ".pq": ("parquet",), ".ulg": ("ulog",)}
+
+
+@dataclass
+class Flight:
+    """A flight's known signals on one grid (see the module docstring)."""
+
+    name: str
+    files: tuple[tuple[Path, str], ...]  #: (file, log format)
+    time: np.ndarray
+    signals: dict[str, np.ndarray]  #: known variable -> values used (NaN: gap or invalid)
+    channels: dict[str, Resampled]  #: known variable -> its resampled channel (before validity)
+    sources: dict[str, tuple[str, str]]  #: known variable -> (file name, column)
+    validity: dict[str, ChannelValidity]
+    missing: tuple[str, ...]  #: known variables of the model that no file logs
+    onset: float | None = None  #: first non-zero sample of the fault ground truth [s]
+    fault_code: float | None = None  #: its value
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def logged(self) -> tuple[str, ...]:
+        return tuple(self.signals)
+
+    @property
+    def failed(self) -> tuple[str, ...]:
+        """Variables whose channel the validity monitor reports as failed."""
+        return tuple(v for v, c in self.validity.items() if c.failed)
+
+    @property
+    def duration(self) -> float:
+        return float(self.time[-1] - self.time[0]) if len(self.time) > 1 else 0.0
+
+    def inputs(self, names: tuple[str, ...]) -> dict[str, np.ndarray]:
+        """The bank's inputs: logged variables, NaN for the ones not logged."""
+        nan = np.full(len(self.time), np.nan)
+        return {v: self.signals.get(v, nan) for v in names}
+
+    def segment(self, until: float | None) -> Flight:
+        """The flight up to ``until`` [s] (excluded); the whole flight for None."""
+        if until is None:
+            return self
+        k = int(np.searchsorted(self.time, until, side="left"))
+        return Flight(
+            self.name,
+            self.files,
+            self.time[:k],
+            {v: x[:k] for v, x in self.signals.items()},
+            {
+                v: Resampled(c.values[:k], c.age[:k], c.fresh[:k], c.gap[:k])
+                for v, c in self.channels.items()
+            },
+            self.sources,
+            self.validity,
+            self.missing,
+            None,
+            None,
+            list(self.notes),
+        )
+
+
+def default_log_map(binding: ModelBinding) -> LogMap:
+    """A log map for a binding without ``logs``: the truth aircraft's channel names as column
+    names and time in ``t`` [s] (what ``testbed run`` writes to ``timeseries.parquet``)."""
+    sig = {v: LogSignal(column=s.channel, unit=s.unit) for v, s in binding.signals.items()}
+    return LogMap(
+        formats={
+            "testbed_csv": LogFormat(time=LogTime("t", "s"), signals=sig, reader="csv"),
+            "testbed_parquet": LogFormat(time=LogTime("t", "s"), signals=sig, reader="parquet"),
+        }
+    )
+
+
+def log_map(binding: ModelBinding) -> LogMap:
+    return binding.logs if binding.logs is not None else default_log_map(binding)
+
+
+def match_format(path: Path, logs: LogMap, explicit: str | None = None) -> str:
+    """The log format of ``path``: ``explicit``, or the one whose reader fits the file's
+    suffix and whose time column (and most signal columns) the file has.
+
+    Raises
+    ------
+    ScenarioError
+        No such file, an unknown format name, no fitting format, or a tie.
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise ScenarioError(f"{p}: no such log file")
+    if explicit is not None:
+        if explicit not in logs.formats:
+            raise ScenarioError(
+                f"--format: no log format '{explicit}'{did_you_mean(explicit, logs.formats)}; "
+                f"the binding declares {', '.join(logs.formats)}"
+            )
+        return explicit
+    readers = SUFFIX_READERS.get(p.suffix.lower())
+    if readers is None:
+        raise ScenarioError(
+            f"{p}: unknown log file type '{p.suffix}' (expected {', '.join(SUFFIX_READERS)}; or name the "
+            "log format with --format)"
+        )
+    if p.stat().st_size == 0:
+        raise ScenarioError(f"{p}: the log is empty (0 bytes)")
+    scored = []
+    for name, fmt in logs.formats.items():
+        if fmt.reader not in readers:
+            continue
+        cols = header(p, fmt.reader)
+        if cols is None:
+            scored.append((0, name))
+            continue
+        if not cols:
+            raise ScenarioError(f"{p}: the log is empty (no header)")
+        if fmt.time.column not in cols:
+            continue
+        if fmt.reader == "alfa":
+            from .alfa import shape
+
+            if shape(cols) is None:
+                continue
+        scored.append((sum(s.column in cols for s in fmt.signals.values()), name))
+    if not scored:
+        want = ", ".join(f"{n} (time column '{f.time.column}')" for n, f in logs.formats.items())
+        raise ScenarioError(f"{p}: fits none of the binding's log formats: {want}")
+    scored.sort(reverse=True)
+    if len(scored) > 1 and scored[0][0] == scored[1][0]:
+        raise ScenarioError(f"{p}: fits log formats {scored[0][1]} and {scored[1][1]} equally; name one with --format")
+    return scored[0][1]
+
+
+def variable_stream(raw: RawLog, var: str, sig: LogSignal, model_unit: str, where: str) -> Stream:
+    """The samples of ``var`` in the model's unit (the log map's conversion, scale, derivative)."""
+    s = raw.stream(sig.column, what=f"known variable '{var}' ({where})")
+    target = rate_of(model_unit) if sig.derivative else model_unit
+    conv = conversion(sig.unit, target or "")
+    if conv is None:  # the binding check refuses this; a hand-built map may not have been checked
+        raise ScenarioError(f"{where}.unit: '{sig.unit}' cannot be converted to '{target}'")
+    factor, off = conv
+    x = sig.scale * (factor * s.values + off) + sig.offset
+    t = s.time
+    if sig.derivative:
+        if len(t) < 2:
+            return Stream(var, t[:0], x[:0], s.topic)
+        dx = np.diff(x)
+        if sig.angle:
+            dx = np.angle(np.exp(1j * dx))
+        return Stream(var, t[1:], dx / np.diff(t), s.topic)
+    if sig.angle:
+        x = np.angle(np.exp(1j * x))
+    return Stream(var, t, x, s.topic)
+
+
+def load_flight(
+    paths: list[Path],
+    binding: ModelBinding,
+    model_units: dict[str, str],
+    knowns: tuple[str, ...],
+    *,
+    formats: list[str | None] | None = None,
+    name: str | None = None,
+) -> Flight:
+    """Read, map, resample and check the files of one flight (module docstring).
+
+    Raises
+    ------
+    ScenarioError
+        For any file: unreadable, empty, bad time stamps, no fitting format, a column the
+        format binds is missing.
+    """
+    logs = log_map(binding)
+    if not paths:
+        raise ScenarioError("no log file given")
+    formats = formats or [None] * len(paths)
+    raws: list[RawLog] = []
+    for p, explicit in zip(paths, formats, strict=True):
+        fname = match_format(Path(p), logs, explicit)
+        fmt = logs.formats[fname]
+        raws.append(read_log(Path(p), fname, fmt.reader, fmt.time.column, fmt.time.unit))
+    primary = raws[0]
+    fmt0 = logs.formats[primary.format]
+    if fmt0.rate is not None:
+        grid = uniform_grid(0.0, float(primary.grid[-1]), fmt0.rate)
+    elif fmt0.reader == "ulog":
+        fastest = min(
+            (primary.stream(s.column).period for s in fmt0.signals.values() if s.column in primary.streams),
+            default=0.01,
+        )
+        grid = uniform_grid(0.0, float(primary.grid[-1]), 1.0 / fastest)
+    else:
+        grid = primary.grid
+    signals: dict[str, np.ndarray] = {}
+    channels: dict[str, Resampled] = {}
+    sources: dict[str, tuple[str, str]] = {}
+    validity: dict[str, ChannelValidity] = {}
+    onset = code = None
+    notes = [n for r in raws for n in r.notes]
+    for raw in raws:
+        fmt = logs.formats[raw.format]
+        offset = (raw.start_ns - primary.start_ns) / 1e9
+        for var, sig in fmt.signals.items():
+            if var in signals or var not in knowns:
+                continue
+            where = f"logs.formats.{raw.format}.signals.{var}"
+            stream = variable_stream(raw, var, sig, model_units.get(var, ""), where)
+            ch = resample(stream, grid, gap=fmt.gap, offset=offset)
+            frozen = logs.frozen if sig.frozen is None else sig.frozen
+            val = check_channel(
+                var,
+                sig.column,
+                stream,
+                grid,
+                ch.gap,
+                offset=offset,
+                value_range=sig.range,
+                max_rate=sig.max_rate,
+                frozen=0.0 if sig.derivative else frozen,
+            )
+            channels[var] = ch
+            validity[var] = val
+            signals[var] = np.where(val.invalid, np.nan, ch.values)
+            sources[var] = (raw.path.name, sig.column)
+        if fmt.fault is not None and onset is None and fmt.fault in raw.streams:
+            f = raw.streams[fmt.fault]
+            nz = np.flatnonzero(f.values != 0)
+            if len(nz):
+                onset = float(f.time[nz[0]] + offset)
+                code = float(f.values[nz[0]])
+    missing = tuple(v for v in knowns if v not in signals)
+    return Flight(
+        name or Path(paths[0]).stem,
+        tuple((r.path, r.format) for r in raws),
+        np.asarray(grid, dtype=float),
+        signals,
+        channels,
+        sources,
+        validity,
+        missing,
+        onset,
+        code,
+        notes,
+    )
