@@ -71,7 +71,7 @@ logs:
   thresholds:
     false_alarm_budget: 0.01
     quantile: empirical
-    margin: 1.5
+    margin: 2.0
     settling: 2.0
     baseline: 10.0
     lowpass: 1.0

@@ -13,6 +13,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "testbed.commands.mso",
     "testbed.commands.fly",
     "testbed.commands.run",
+    "testbed.commands.replay",
     "testbed.commands.plot",
     "testbed.commands.scenarios",
     "testbed.commands.campaign",

@@ -38,6 +38,8 @@ from .unit import ReplayUnit
 
 #: Seconds before a labelled onset that calibration leaves out.
 ONSET_GUARD = 1.0
+#: Fewest calibration logs a residual's threshold may rest on.
+MIN_LOGS = 2
 
 Progress = Callable[[str], None]
 
@@ -108,7 +110,9 @@ def _padded_time(t: np.ndarray, n: int) -> np.ndarray:
     return np.concatenate((t, t[-1] + step * np.arange(1, n - len(t) + 1)))
 
 
-def calibration_key(unit: ReplayUnit, segments: Sequence[Flight], policy: ThresholdPolicy, identify: bool) -> str:
+def calibration_key(
+    unit: ReplayUnit, segments: Sequence[Flight], policy: ThresholdPolicy, identify: bool
+) -> str:
     """Hash of everything a replay calibration depends on."""
     payload = [
         unit.digest(),
@@ -130,7 +134,9 @@ def _replay_code() -> str:
     return h.hexdigest()[:16]
 
 
-def _identify(unit: ReplayUnit, segments: Sequence[Flight], policy: ThresholdPolicy, progress: Progress | None):
+def _identify(
+    unit: ReplayUnit, segments: Sequence[Flight], policy: ThresholdPolicy, progress: Progress | None
+):
     from fdi.errors import AnalysisError
     from fdi.identify import identify
 
@@ -200,7 +206,13 @@ def calibrate_replay(
         res = tuned.conditioned(tuned.evaluate(seg), seg.time, policy)
         per_flight.append(res)
         records.append((i, seg, res))
-    usable = [n for n in unit.names if any(np.isfinite(r[n][seg.time >= policy.live_from]).sum() >= 2 for _, seg, r in records)]
+    # a threshold from one log is no calibration: a residual needs data from MIN_LOGS logs
+    usable = [
+        n
+        for n in unit.names
+        if sum(np.isfinite(r[n][seg.time >= policy.live_from]).sum() >= 2 for _, seg, r in records)
+        >= MIN_LOGS
+    ]
     # calibrate_from reads one flight's tare mask for all: logs of different lengths are
     # padded with NaN (no sample) to the longest, on their own time step
     longest = max(len(seg.time) for _, seg, _ in records)
@@ -218,7 +230,16 @@ def calibrate_replay(
     table = dict(cal.residuals)
     for n in unit.names:
         if n not in table:
-            table[n] = ResidualCalibration(n, 0.0, 1.0, math.inf, math.inf, 0.0, 0, "not calibrated")
+            table[n] = ResidualCalibration(
+                n,
+                0.0,
+                1.0,
+                math.inf,
+                math.inf,
+                0.0,
+                0,
+                f"not calibrated (data from fewer than {MIN_LOGS} logs)",
+            )
     cal = Calibration(cal.key, cal.level, cal.seeds, table, cal.in_sample_alarms, cal.seconds)
     seconds = float(sum(max(0.0, s.time[-1] - policy.live_from) for s in segments))
     out = ReplayCalibration(

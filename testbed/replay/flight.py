@@ -75,10 +75,7 @@ class Flight:
             self.files,
             self.time[:k],
             {v: x[:k] for v, x in self.signals.items()},
-            {
-                v: Resampled(c.values[:k], c.age[:k], c.fresh[:k], c.gap[:k])
-                for v, c in self.channels.items()
-            },
+            {v: Resampled(c.values[:k], c.age[:k], c.fresh[:k], c.gap[:k]) for v, c in self.channels.items()},
             self.sources,
             self.validity,
             self.missing,
@@ -154,7 +151,9 @@ def match_format(path: Path, logs: LogMap, explicit: str | None = None) -> str:
         raise ScenarioError(f"{p}: fits none of the binding's log formats: {want}")
     scored.sort(reverse=True)
     if len(scored) > 1 and scored[0][0] == scored[1][0]:
-        raise ScenarioError(f"{p}: fits log formats {scored[0][1]} and {scored[1][1]} equally; name one with --format")
+        raise ScenarioError(
+            f"{p}: fits log formats {scored[0][1]} and {scored[1][1]} equally; name one with --format"
+        )
     return scored[0][1]
 
 

@@ -70,7 +70,8 @@ class ReplayResult:
         reads = self.unit.reads
         out = []
         for d in sorted(
-            (d for d in self.detection.residuals if d.first_alarm is not None), key=lambda d: d.first_alarm or 0.0
+            (d for d in self.detection.residuals if d.first_alarm is not None),
+            key=lambda d: d.first_alarm or 0.0,
         ):
             g = gens[d.name]
             out.append(
@@ -82,7 +83,11 @@ class ReplayResult:
                     "residual_equation": g.residual,
                     "sensitive_to": list(g.faults),
                     "channels": [
-                        {"variable": v, "file": self.flight.sources[v][0], "column": self.flight.sources[v][1]}
+                        {
+                            "variable": v,
+                            "file": self.flight.sources[v][0],
+                            "column": self.flight.sources[v][1],
+                        }
                         for v in reads[d.name]
                         if v in self.flight.sources
                     ],
@@ -106,7 +111,9 @@ def replay_flight(unit: ReplayUnit, flight: Flight, cal: ReplayCalibration) -> R
     res = tuned.evaluate(flight)
     t1 = _time.perf_counter()
     conditioned = tuned.conditioned(res, flight.time, policy)
-    result = ReplayResult(tuned, flight, cal, active, excluded, hypotheses=hypotheses(unit.model, unit.declared))
+    result = ReplayResult(
+        tuned, flight, cal, active, excluded, hypotheses=hypotheses(unit.model, unit.declared)
+    )
     result.residuals = conditioned
     result.flags = {n: np.asarray(v) for n, v in res.flags.items()}
     sub = {n: conditioned[n] for n in active}

@@ -6,9 +6,10 @@ left (:func:`fdi.detectability`, :func:`fdi.isolability`, integral causality: wh
 evaluated on board can reach, and mixed causality: the best case). Faults whose equations all
 left the model read signals the logs do not hold: they are *not logged*.
 
-The bank shipped for replays (:func:`log_bank`) is the union of the structural selections
-(:func:`fdi.resgen.selection.select_residual_generators`) for every channel set the binding's
-log formats can produce: each combination of formats, and each with one range-checked channel
+The bank shipped for replays (:func:`log_bank`) is the union of the candidates of the
+fault-driven search (:func:`fdi.resgen.selection.select_residual_generators`: for every fault
+and every isolable pair, the smallest MSO with a valid generator) for every channel set the
+binding's log formats can produce: each combination of formats, and each with one range-checked channel
 taken out (the validity monitor may drop it), so that a flight with fewer channels still has
 the generators its channels allow.
 
@@ -108,7 +109,9 @@ def channel_sets(binding: ModelBinding) -> list[frozenset[str]]:
     return list(dict.fromkeys(out))
 
 
-def log_bank(model: StructuralModel, binding: ModelBinding, path: Path, *, budget: float = 120.0) -> dict[str, Any]:
+def log_bank(
+    model: StructuralModel, binding: ModelBinding, path: Path, *, budget: float = 120.0
+) -> dict[str, Any]:
     """Write the replay bank of ``model`` to ``path`` (module docstring); returns a summary."""
     from fdi.model.conditioning import singular_edges, well_conditioned
     from fdi.resgen.bankspec import write_bank_spec
@@ -123,14 +126,17 @@ def log_bank(model: StructuralModel, binding: ModelBinding, path: Path, *, budge
         if not sub.faults:
             continue
         sel = select_residual_generators(sub, budget_s=budget)
-        for g in sel.selected:
+        for g in sel.candidates:
             union.setdefault((frozenset(g.mso), g.residual), g)
-        per_set.append({"channels": len(have), "selected": len(sel.selected)})
+        per_set.append({"channels": len(have), "candidates": len(sel.candidates)})
     gens = sorted(union.values(), key=lambda g: (len(g.mso), g.residual, sorted(g.mso)))
     # rebuild on the full (well-conditioned) model: same MSO, same residual equation
     from fdi.resgen import residual_generator
 
     full = [residual_generator(search, list(g.mso), g.residual) for g in gens]
-    info = {"method": "union of structural selections over the log formats' channel sets", "sets": per_set}
+    info = {
+        "method": "union of the fault-driven search's candidates over the log formats' channel sets",
+        "sets": per_set,
+    }
     write_bank_spec(model, [g for g in full if g.valid], path, selection=info, excluded_edges=edges)
     return {"generators": sum(g.valid for g in full), "sets": len(per_set)}

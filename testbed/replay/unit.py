@@ -134,9 +134,13 @@ class ReplayUnit:
             if miss:
                 out[n] = "reads " + ", ".join(miss) + " (not logged)"
             elif bad:
-                out[n] = "reads " + ", ".join(bad) + " (failed: " + ", ".join(
-                    sorted({r for v in bad for r in flight.validity[v].reasons})
-                ) + ")"
+                out[n] = (
+                    "reads "
+                    + ", ".join(bad)
+                    + " (failed: "
+                    + ", ".join(sorted({r for v in bad for r in flight.validity[v].reasons}))
+                    + ")"
+                )
             else:
                 out[n] = ""
         return out
