@@ -65,17 +65,11 @@ highlight:
                y_ax, y_theta, y_phi, y_vd]
 
 logs:
-  # Replay policy: 1 s first-order low-pass (the topics publish at 2.5-10 Hz), the first 2 s
-  # settle, the next 10 s tare; an alarm needs half of the last second (20 Hz rows) outside
-  # the band.
+  # Replay policy: the testbed's default thresholds (settle 5 s, tare 10 s, per-sample budget 0.01
+  # split over the bank, empirical quantile x 1.5, alarm while 25 of the last 50 rows exceed),
+  # plus a 1 s first-order low-pass: the topics publish at 2.5-10 Hz and are held on the 20 Hz rows.
   thresholds:
-    false_alarm_budget: 0.01
-    quantile: empirical
-    margin: 2.0
-    settling: 2.0
-    baseline: 10.0
     lowpass: 1.0
-    filter: {kind: persistence, k: 10, n: 20}
   identify:
     prior_std:
       a_0: 0.003
@@ -89,6 +83,7 @@ logs:
       K_D: 0.005
       K_phi: 0.1
     max_shift: 4.0
+    residuals: [throttle_path, drag, ap_airspeed]   # fit the generators that check these equations
   failures:
     engine: [throttle_command, propulsion]
     aileron: [aileron]

@@ -262,7 +262,7 @@ def read_alfa(path: Path, fmt_name: str, time_column: str, unit: str) -> RawLog:
     import pandas as pd
 
     try:
-        df = pd.read_csv(path, float_precision="round_trip", low_memory=False)
+        df = pd.read_csv(path, low_memory=False)
     except pd.errors.EmptyDataError:
         raise ScenarioError(f"{path}: the log is empty") from None
     if len(df) == 0:

@@ -161,7 +161,7 @@ def read_csv(path: Path, fmt_name: str, time_column: str, unit: str) -> RawLog:
     import pandas as pd
 
     try:
-        df = pd.read_csv(path, float_precision="round_trip", low_memory=False)
+        df = pd.read_csv(path, low_memory=False)
     except pd.errors.EmptyDataError:
         raise ScenarioError(f"{path}: the log is empty") from None
     except (pd.errors.ParserError, UnicodeDecodeError) as exc:

@@ -50,10 +50,12 @@ def resample(stream: Stream, grid: np.ndarray, *, gap: float = 3.0, offset: floa
     if len(t) == 0:
         inf = np.full(n, np.inf)
         return Resampled(np.full(n, np.nan), inf, np.zeros(n, bool), np.ones(n, bool))
-    idx = np.searchsorted(t, g, side="right") - 1
+    # a sample stamped within a nanosecond after a grid time is at it (offsets of files
+    # aligned on absolute time are not exact in binary floating point)
+    idx = np.searchsorted(t, g + 1e-9, side="right") - 1
     before = idx < 0
     safe = np.where(before, 0, idx)
-    age = np.where(before, np.inf, g - t[safe])
+    age = np.where(before, np.inf, np.maximum(g - t[safe], 0.0))
     limit = gap * stream.period if len(t) > 1 else np.inf
     is_gap = before | (age > limit + 1e-9)
     values = np.where(is_gap, np.nan, stream.values[safe])

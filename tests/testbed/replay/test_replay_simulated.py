@@ -1,0 +1,99 @@
+"""A simulated flight written to CSV and replayed gives the alarms ``testbed run`` gave on it."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from testbed.cli import main
+from testbed.config import scenario_from_text
+from testbed.replay.calibrate import ReplayCalibration
+from testbed.replay.flight import load_flight
+from testbed.replay.run import replay_flight
+from testbed.replay.unit import build_unit
+from testbed.run import run_scenario
+from testbed.run.calibration import fly
+
+ROOT = Path(__file__).resolve().parents[3]
+SCENARIO = """
+name: replay_blade
+seed: 11
+aircraft: skywalker2013
+model: propulsion_airdata
+flight:
+  duration: 24.0
+  dt: 0.005
+  log_rate: 100.0
+  warmup: 10.0
+  initial: {altitude: 100.0, airspeed: 15.0, heading: 0.0}
+  wind: {north: 1.0, east: 0.5, down: 0.0}
+  turbulence: none
+faults:
+  - {kind: propeller_damage, target: propeller, start: 18.0, magnitude: 0.4}
+fdi:
+  thresholds: {calibration_flights: 3}
+"""
+
+
+def _csv(log, path: Path) -> Path:
+    cols = {"t": np.asarray(log.time)}
+    for group in (log.sensors, log.inputs):
+        cols.update({k: np.asarray(v) for k, v in group.items()})
+    pd.DataFrame(cols).to_csv(path, index=False)
+    return path
+
+
+@pytest.fixture(scope="module")
+def flown(tmp_path_factory: pytest.TempPathFactory):
+    tmp = tmp_path_factory.mktemp("sim")
+    scenario = scenario_from_text(SCENARIO, base=ROOT / "scenarios")
+    result = run_scenario(scenario, results=tmp / "results")
+    return scenario, result, _csv(result.log, tmp / "flight.csv"), tmp
+
+
+def test_replayed_csv_raises_the_runs_alarms(flown) -> None:
+    scenario, result, csv, _ = flown
+    unit = build_unit(scenario.model)
+    flight = load_flight([csv], unit.declared, unit.units, tuple(unit.model.knowns))
+    np.testing.assert_array_equal(flight.time, result.log.time)  # the log's own grid, exactly
+    cal = ReplayCalibration("sim", ("sim",), dict(result.fdi.parameters), None, result.calibration, 0.0)
+    replayed = replay_flight(unit.with_parameters(result.fdi.parameters), flight, cal)
+    ran = result.detection.by_name()
+    assert replayed.active, "no residual took part"
+    assert set(replayed.active) == {n for n, c in result.calibration.residuals.items() if not c.excluded}
+    for name in replayed.active:
+        np.testing.assert_array_equal(replayed.residuals[name], result.residuals[name])
+        assert replayed.detection.by_name()[name].alarm_times == ran[name].alarm_times, name
+    assert any(ran[n].alarm_times for n in replayed.active), "the run raised no alarm to compare"
+
+
+def test_cli_replay_of_simulated_logs(flown) -> None:
+    scenario, _, csv, tmp = flown
+    calib = [_csv(fly(scenario.fault_free(), seed), tmp / f"ff{seed}.csv") for seed in (101, 102)]
+    out = tmp / "replays"
+    code = main(
+        [
+            "replay",
+            str(csv),
+            "--model",
+            "propulsion_airdata",
+            "--calibrate",
+            *map(str, calib),
+            "--out",
+            str(out),
+            "--quiet",
+            "--no-plot",
+        ]
+    )
+    assert code in (0, 1)
+    folder = out / "flight" / "latest"
+    s = json.loads((folder / "summary.json").read_text())
+    assert s["status"] == "ok" and s["calibration"]["flights"] == 2
+    assert (folder / "timeseries.parquet").is_file()
+    ts = pd.read_parquet(folder / "timeseries.parquet")
+    assert any(c.startswith("r:") for c in ts.columns) and any(c.startswith("hold:") for c in ts.columns)
+    assert s["channels"]["not_logged"] == [] and s["bank"]["active"] > 0
