@@ -83,7 +83,8 @@ logs:
       K_D: 0.005
       K_phi: 0.1
     max_shift: 4.0
-    residuals: [throttle_path, drag, ap_airspeed]   # fit the generators that check these equations
+    residuals: [throttle_path, drag, ap_airspeed]   # fit the generators that check these equations,
+    smallest: [drag]                                # of the force balances only the most direct (logged throttle)
   failures:
     engine: [throttle_command, propulsion]
     aileron: [aileron]

@@ -118,8 +118,9 @@ def run(args: argparse.Namespace) -> int:
         f"{flight.name}: {flight.duration:.1f} s, {len(flight.logged)} channels logged, "
         f"{len(flight.missing)} not logged, failed: {', '.join(flight.failed) or 'none'}"
     )
+    runnable = [n for n, why in unit.evaluable(flight).items() if not why]
     cal = calibrate_replay(
-        unit, cal_flights, results=args.out, identify=not args.no_identify, progress=progress
+        unit, cal_flights, results=args.out, identify=not args.no_identify, only=runnable, progress=progress
     )
     result = replay_flight(unit, flight, cal)
     structure = what_logs_show(unit.model, unit.declared, flight.logged)

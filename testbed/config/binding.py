@@ -198,9 +198,9 @@ class LogIdentify:
     """What a replay's calibration identifies on fault-free logs (:func:`fdi.identify.identify`).
 
     ``prior_std`` maps parameters to the standard deviation of their prior (the model's
-    parameter file holds the prior means); ``residuals`` restricts the fit to some
-    residuals (equations by their residual equation); ``skip`` leaves out the first seconds of
-    every segment.
+    parameter file holds the prior means); ``residuals`` restricts the fit to the generators
+    whose residual equation it lists, and for the residual equations in ``smallest`` to the
+    generators with the fewest equations; ``skip`` leaves out the first seconds of every segment.
     """
 
     __pydantic_config__ = CONFIG
@@ -208,6 +208,7 @@ class LogIdentify:
     residuals: tuple[str, ...] | None = None
     skip: Annotated[float, Spec(ge=0, unit="s")] = 0.0
     max_shift: Annotated[float, Spec(gt=0, doc="in prior standard deviations")] = 3.0
+    smallest: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -268,7 +269,7 @@ class LogMap:
                     f"'{p}' is not a parameter of model '{model.name}'{did_you_mean(p, params)}",
                 )
         eqs = model.eq_index
-        for e in self.identify.residuals or ():
+        for e in (*(self.identify.residuals or ()), *self.identify.smallest):
             if e not in eqs:
                 raise fail("logs.identify.residuals", f"'{e}' is not an equation of '{model.name}'{did_you_mean(e, eqs)}")
 
@@ -521,12 +522,12 @@ def parse_binding(path: Path) -> ModelBinding:
 
 
 def load_binding(
-    model: StructuralModel, model_file: Path, path: Path | None = None, *, truth: bool = True
+    model: StructuralModel, model_file: Path, path: Path | None = None, *, truth: bool = False
 ) -> ModelBinding:
     """Read and check the binding of ``model`` (default: the file beside ``model_file``).
 
-    ``truth`` (the default) asks for a binding to a truth aircraft (a scenario flies it);
-    ``truth=False`` accepts a binding of recorded logs only (``testbed replay``).
+    ``truth=True`` asks for a binding to a truth aircraft (one a scenario can fly); by default a
+    binding of recorded logs only (no ``aircraft``, ``testbed replay``) is accepted too.
 
     Raises
     ------

@@ -147,7 +147,21 @@ def _identify(
     fit = [(f.time, f.inputs(tuple(unit.bank.inputs))) for f in segments if len(f.time) > 10]  # type: ignore[attr-defined]
     chosen = None
     if spec.residuals is not None:
-        chosen = [n for n, g in zip(unit.names, unit.generators, strict=True) if g.residual in spec.residuals]
+        pairs = [
+            (n, g) for n, g in zip(unit.names, unit.generators, strict=True) if g.residual in spec.residuals
+        ]
+        if spec.smallest:
+            # for these residual equations, only the generators with the fewest equations: the
+            # fewest model equations between the parameters and the data (a chain through another
+            # model's prediction attenuates the estimates: errors in variables)
+            least = {
+                e: min(len(g.mso) for _, g in pairs if g.residual == e)
+                for e in {g.residual for _, g in pairs}
+            }
+            pairs = [
+                (n, g) for n, g in pairs if g.residual not in spec.smallest or len(g.mso) == least[g.residual]
+            ]
+        chosen = [n for n, _ in pairs]
     try:
         with np.errstate(all="ignore"):
             return identify(
@@ -170,10 +184,15 @@ def calibrate_replay(
     *,
     results: Path | None = None,
     identify: bool = True,
+    only: Sequence[str] | None = None,
     progress: Progress | None = None,
 ) -> ReplayCalibration:
     """Identify ``unit`` on the fault-free parts of ``flights`` and calibrate its thresholds
     (cached under ``results``; module docstring).
+
+    ``only`` names the residuals the replayed flight's bank can run (its logged channels): the
+    false-alarm budget is split over those, the others get no threshold. The identification
+    is the same whatever ``only`` is.
 
     Raises
     ------
@@ -188,6 +207,8 @@ def calibrate_replay(
             f"calibration: no fault-free log time after the first {policy.live_from:g} s (settling and tare)"
         )
     key = calibration_key(unit, segments, policy, identify)
+    if only is not None:
+        key = hashlib.sha256(json.dumps([key, sorted(only)]).encode()).hexdigest()[:20]
     path = cache_dir(results) / f"replay-{unit.model.name}-{key}.json" if results is not None else None
     if path is not None:
         data = read_json(path)
@@ -210,7 +231,8 @@ def calibrate_replay(
     usable = [
         n
         for n in unit.names
-        if sum(np.isfinite(r[n][seg.time >= policy.live_from]).sum() >= 2 for _, seg, r in records)
+        if (only is None or n in only)
+        and sum(np.isfinite(r[n][seg.time >= policy.live_from]).sum() >= 2 for _, seg, r in records)
         >= MIN_LOGS
     ]
     # calibrate_from reads one flight's tare mask for all: logs of different lengths are

@@ -251,7 +251,8 @@ def evaluate_dataset(
                 or ("pre-failure" in calibrate_on and o.failure != "none")
             )
         ]
-        cal = calibrate_replay(unit, cal_flights, results=results)
+        runnable = [n for n, why in unit.evaluable(flights[d.name]).items() if not why]
+        cal = calibrate_replay(unit, cal_flights, results=results, only=runnable)
         result = replay_flight(unit, flights[d.name], cal)
         have = frozenset(flights[d.name].logged)
         if have not in structures:
