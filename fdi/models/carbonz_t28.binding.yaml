@@ -34,6 +34,8 @@ sensors:
   climb_m: {equation: y_climb, fault_size: 0.5}
   wn_m: {equation: y_wn, fault_size: 1.0}
   we_m: {equation: y_we, fault_size: 1.0}
+  e_roll_m: {equation: y_e_roll, fault_size: 0.1}
+  e_pitch_m: {equation: y_e_pitch, fault_size: 0.1}
 
 # Physical components and autopilot functions: the equations a fault of each violates.
 components:

@@ -45,3 +45,9 @@ moments:             # angular accelerations per unit dynamic-pressure-like term
   n_dr: 0.1
   n_r: -0.02
   n_b: 0.01
+
+attitude_loops:      # ArduPlane roll and pitch controllers, reduced (servo rad per rad of error, per rad/s)
+  K_ra: 0.5
+  K_rp: 0.1
+  K_pa: 0.5
+  K_pq: 0.1

@@ -17,8 +17,12 @@ notes: >
   signals, not derivatives of the model's states, so every residual here is algebraic (the logs
   sample the attitude at 2.5 Hz: integrating the gyro open loop drifts by tens of degrees in a
   minute). The rotational dynamics carry the control-surface deflections, which the logs do not
-  record (no servo output), nor the servo commands: structural analysis, run with exactly the
-  logged channels, shows which failures these logs can reveal (docs/experiments/alfa.md).
+  record (no servo output), nor the servo commands. The attitude loops' laws (servo command from the
+  attitude error and the body rate) are in the model with their inputs, the attitude errors the
+  ALFA exports carry as delta_roll and delta_pitch; the binding leaves those columns unbound (the
+  loops' gains, integrators and limits are not identified here), so with the bound channels the
+  surfaces are structurally undetectable, and binding them would make aileron and elevator
+  detectable (docs/experiments/alfa.md).
   Parameters are priors (carbonz_t28.parameters.yaml), identified on fault-free flight.
 parameters:
   file: carbonz_t28.parameters.yaml
@@ -69,6 +73,8 @@ variables:
     - {name: delta_e_cmd, unit: rad, range: [-0.5, 0.5], description: "elevator servo command (not logged)"}
     - {name: delta_r_cmd, unit: rad, range: [-0.5, 0.5], description: "rudder servo command (not logged)"}
     - {name: beta, unit: rad, range: [-0.5, 0.5], description: "sideslip angle"}
+    - {name: e_roll, unit: rad, range: [-2.0, 2.0], description: "roll demand minus roll (attitude loop error)"}
+    - {name: e_pitch, unit: rad, range: [-2.0, 2.0], description: "pitch demand minus pitch"}
   measured:
     - {name: phi_m, unit: rad, description: "roll, autopilot attitude estimate (imu/data orientation)"}
     - {name: theta_m, unit: rad, description: "pitch"}
@@ -97,8 +103,10 @@ variables:
     - {name: climb_m, unit: m/s, description: "climb rate (vfr_hud)"}
     - {name: wn_m, unit: m/s, description: "wind estimate, north (wind_estimation)"}
     - {name: we_m, unit: m/s, description: "wind estimate, east"}
+    - {name: e_roll_m, unit: rad, description: "roll demand minus roll (ALFA delta_roll; not bound: see notes)"}
+    - {name: e_pitch_m, unit: rad, description: "pitch demand minus pitch (ALFA delta_pitch; not bound)"}
   parameter: [g0, a_0, a_1, a_2, t_2, t_1, V_dem, K_0, K_E, K_D, K_phi, thr_max,
-              l_da, l_p, m_de, m_q, m_0, n_dr, n_r, n_b]
+              l_da, l_p, m_de, m_q, m_0, n_dr, n_r, n_b, K_ra, K_rp, K_pa, K_pq]
 derivatives:
   dp: p
   dq: q
@@ -154,6 +162,10 @@ equations:
   - {id: pitch_dyn, group: dynamics, eq: "dq = V_a**2*(m_de*delta_e + m_0) + V_a*m_q*q", solvable: [dq, delta_e]}
   - {id: yaw_dyn, group: dynamics, eq: "dr = V_a**2*(n_dr*delta_r + n_b*beta) + V_a*n_r*r", solvable: [dr, delta_r]}
   - {id: side_force, group: dynamics, eq: "f_y = -V_a**2*beta*a_1", solvable: [beta, f_y]}
+  # ArduPlane's attitude loops (AP_RollController, AP_PitchController): the servo command from the
+  # attitude error and the body rate, scaled by the airspeed (reduced: no integrator, no feed-forward)
+  - {id: roll_loop, group: autopilot, eq: "delta_a_cmd = (K_ra*e_roll - K_rp*p)*V_dem**2/V_a**2", solvable: [delta_a_cmd]}
+  - {id: pitch_loop, group: autopilot, eq: "delta_e_cmd = (K_pa*e_pitch - K_pq*q)*V_dem**2/V_a**2", solvable: [delta_e_cmd]}
   - {id: c117, group: surfaces, fault: true, eq: "delta_a = delta_a_cmd", solvable: [delta_a, delta_a_cmd]}
   - {id: c118, group: surfaces, fault: true, eq: "delta_e = delta_e_cmd", solvable: [delta_e, delta_e_cmd]}
   - {id: c120, group: surfaces, fault: true, eq: "delta_r = delta_r_cmd", solvable: [delta_r, delta_r_cmd]}
@@ -185,3 +197,5 @@ equations:
   - {id: y_climb, group: sensors, fault: true, eq: "climb_m = h_dot", solvable: [h_dot]}
   - {id: y_wn, group: sensors, fault: true, eq: "wn_m = w_n", solvable: [w_n]}
   - {id: y_we, group: sensors, fault: true, eq: "we_m = w_e", solvable: [w_e]}
+  - {id: y_e_roll, group: sensors, fault: true, eq: "e_roll_m = e_roll", solvable: [e_roll]}
+  - {id: y_e_pitch, group: sensors, fault: true, eq: "e_pitch_m = e_pitch", solvable: [e_pitch]}

@@ -7,6 +7,11 @@ one flight are replayed together. The failure type comes from the file name (``n
 ``engine_failure``, ``aileron``, ``elevator``, ``rudder``), the onset from the ground-truth
 column (the first non-zero sample).
 
+A failure is *detected* when, at or after its onset, a residual that is structurally sensitive
+to the failure's equations (the binding's ``logs.failures``) alarms; alarms after the onset
+by residuals that cannot see the failure (the aircraft leaving the envelope the models were
+calibrated in) are listed, not counted.
+
 For each flight ``F``: the calibration (identification, then thresholds) uses the chosen
 fault-free time of every other flight (``calibrate_on``: ``no-failure`` flights and/or the
 ``pre-failure`` segments of the failure flights), never ``F``; ``F`` is then replayed. Each
@@ -145,11 +150,22 @@ def row(ds: DatasetFlight, result: ReplayResult, structure: dict[str, Any]) -> d
     events = result.alarm_events()
     false = [t for t in events if a <= t < b]
     onset = result.flight.onset
-    first = det.detection_time if ds.failure != "none" else None
-    detected = (first is not None) if ds.failure != "none" else None
     verdict = structure["failures"].get(ds.failure, {}) if ds.failure != "none" else {}
-    first_res = [n for n in result.named_alarms() if first is not None and n["first_alarm_s"] is not None]
-    raised = [n for n in first_res if n["first_alarm_s"] >= (onset or 0.0)]
+    # a detection is an alarm at or after the onset by a residual structurally sensitive to the
+    # failure's equations; other alarms after the onset are reported, not counted
+    eqs = set(verdict.get("equations", ()))
+    sens = result.unit.sensitivity
+    after = [
+        (d.first_alarm_after_onset, d.name)
+        for d in det.residuals
+        if d.first_alarm_after_onset is not None and onset is not None
+    ]
+    relevant = sorted((t, n) for t, n in after if eqs & set(sens[n]))
+    first = relevant[0][0] if relevant and ds.failure != "none" else None
+    detected = (first is not None) if ds.failure != "none" else None
+    named = {n["residual"]: n for n in result.named_alarms()}
+    raised = [named[n] for _, n in relevant]
+    other = sorted((t, n) for t, n in after if not eqs & set(sens[n]))
     return {
         "flight": ds.name,
         "failure": ds.failure,
@@ -167,8 +183,16 @@ def row(ds: DatasetFlight, result: ReplayResult, structure: dict[str, Any]) -> d
             "rule": result.isolation.rule,
         },
         "raised_by": [
-            {"residual": n["residual"], "first_alarm_s": n["first_alarm_s"], "channels": n["channels"]}
+            {
+                "residual": n["residual"],
+                "first_alarm_after_onset_s": next(t for t, m in relevant if m == n["residual"]),
+                "equations": n["equations"],
+                "channels": [f"{c['file']}:{c['column']}" for c in n["channels"]],
+            }
             for n in raised[:6]
+        ],
+        "other_alarms_after_onset": [
+            {"residual": n, "first_alarm_after_onset_s": t, "sensitive_to_failure": False} for t, n in other[:6]
         ],
         "false_alarms_by": sorted(
             {n["residual"] for n in result.named_alarms() for t in n["alarms_s"] if a <= t < b}
