@@ -30,7 +30,7 @@ def _flight(unit: ReplayUnit, name: str, vfr: bool = True):
 
 def test_both_exports_of_a_flight_are_merged_in_the_models_frame(unit: ReplayUnit) -> None:
     f = _flight(unit, ENGINE)
-    assert f.missing == () and f.failed == ()
+    assert f.missing == ("e_roll_m", "e_pitch_m") and f.failed == ()  # the attitude-loop errors are not bound
     assert f.sources["eV_m"] == (f"{ENGINE}.csv", "field.aspd_error")
     assert f.sources["thr_m"][1] == "throttle"
     t = f.time
@@ -69,7 +69,7 @@ def test_the_dead_airspeed_is_a_failed_sensor_and_its_residuals_leave_the_bank(u
 
 def test_a_topics_only_flight_runs_the_residuals_of_its_channels(unit: ReplayUnit) -> None:
     f = _flight(unit, ENGINE, vfr=False)
-    assert set(f.missing) == {"Va_m", "Vg_m", "thr_m", "h_dot_m", "climb_m", "wn_m", "we_m"}
+    assert set(f.missing) == {"Va_m", "Vg_m", "thr_m", "h_dot_m", "climb_m", "wn_m", "we_m", "e_roll_m", "e_pitch_m"}
     why = unit.evaluable(f)
     assert all(w.endswith("(not logged)") for w in why.values() if w)
     assert sum(not w for w in why.values()) >= 5
