@@ -44,7 +44,7 @@ components:
   throttle_law:
     equations: [tecs_law]          # the energy controller's throttle demand
   propulsion:
-    equations: [thrust]            # motor and propeller: thrust from the throttle
+    equations: [prop_thrust]       # motor and propeller: thrust from the throttle
   airframe:
     equations: [drag]
   airspeed_estimate:

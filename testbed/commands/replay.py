@@ -152,6 +152,7 @@ def _dataset(args: argparse.Namespace, progress) -> int:
     from testbed.errors import ScenarioError
     from testbed.replay.evaluate import evaluate_dataset
     from testbed.replay.results import write_results
+    from testbed.replay.structure import what_logs_show
     from testbed.replay.unit import build_unit
 
     kind, folder = args.dataset
@@ -164,7 +165,10 @@ def _dataset(args: argparse.Namespace, progress) -> int:
     out = Path(args.out)
 
     def keep(d, result) -> None:
-        write_results(result, out / "flights", plot=not args.no_plot, failure=d.failure, run="replay")
+        structure = what_logs_show(unit.model, unit.declared, result.flight.logged)
+        write_results(
+            result, out / "flights", plot=not args.no_plot, failure=d.failure, run="replay", structure=structure
+        )
 
     res = evaluate_dataset(unit, Path(folder), calibrate_on=on, results=out, progress=progress, keep=keep)
     out.mkdir(parents=True, exist_ok=True)

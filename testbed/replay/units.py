@@ -64,7 +64,7 @@ UNITS: dict[str, tuple[str, float, float]] = {
     "cA": ("current", 1e-2, 0.0),
     "W": ("power", 1.0, 0.0),
     "N": ("force", 1.0, 0.0),
-    "kg/m^3": ("density", 1.0, 0.0),
+    "kg/m^3": ("mass density", 1.0, 0.0),
 }
 _ALIASES = {"-": "", "1": "", "knots": "kn", "kt": "kn", "degrees": "deg", "radians": "rad", "°": "deg"}
 

@@ -83,8 +83,8 @@ def test_what_the_alfa_logs_can_show(unit: ReplayUnit) -> None:
     # throttle law, the thrust and the force balance) but the command path and the propulsion
     # are one ambiguity group; with the logged throttle they separate
     assert topics["failures"]["engine"]["detectable"] and both["failures"]["engine"]["detectable"]
-    assert any({"throttle_path", "thrust"} <= set(g) for g in topics["ambiguity_groups"])
-    assert not any({"throttle_path", "thrust"} <= set(g) for g in both["ambiguity_groups"])
+    assert any({"throttle_path", "prop_thrust"} <= set(g) for g in topics["ambiguity_groups"])
+    assert not any({"throttle_path", "prop_thrust"} <= set(g) for g in both["ambiguity_groups"])
     # the surfaces: neither deflections nor servo commands are logged
     for s in (topics, both):
         for failure in ("aileron", "elevator", "rudder"):
