@@ -167,7 +167,12 @@ def _dataset(args: argparse.Namespace, progress) -> int:
     def keep(d, result) -> None:
         structure = what_logs_show(unit.model, unit.declared, result.flight.logged)
         write_results(
-            result, out / "flights", plot=not args.no_plot, failure=d.failure, run="replay", structure=structure
+            result,
+            out / "flights",
+            plot=not args.no_plot,
+            failure=d.failure,
+            run="replay",
+            structure=structure,
         )
 
     res = evaluate_dataset(unit, Path(folder), calibrate_on=on, results=out, progress=progress, keep=keep)

@@ -244,7 +244,8 @@ class LogMap:
                 where = f"logs.formats.{name}.signals.{var}"
                 if var not in knowns:
                     raise fail(
-                        where, f"'{var}' is not a known variable of model '{model.name}'{did_you_mean(var, knowns)}"
+                        where,
+                        f"'{var}' is not a known variable of model '{model.name}'{did_you_mean(var, knowns)}",
                     )
                 declared = sym.variables[var].unit if sym is not None and var in sym.variables else ""
                 target = declared
@@ -273,7 +274,10 @@ class LogMap:
         eqs = model.eq_index
         for e in (*(self.identify.residuals or ()), *self.identify.smallest):
             if e not in eqs:
-                raise fail("logs.identify.residuals", f"'{e}' is not an equation of '{model.name}'{did_you_mean(e, eqs)}")
+                raise fail(
+                    "logs.identify.residuals",
+                    f"'{e}' is not an equation of '{model.name}'{did_you_mean(e, eqs)}",
+                )
 
 
 @dataclass(frozen=True)
@@ -358,9 +362,13 @@ class ModelBinding:
         if self.model != model.name:
             raise fail("model", f"binds model '{self.model}', but the model file is '{model.name}'")
         if self.aircraft is None and self.logs is None:
-            raise fail("aircraft", "a binding needs a truth aircraft, or logs (a model replayed on recorded logs)")
+            raise fail(
+                "aircraft", "a binding needs a truth aircraft, or logs (a model replayed on recorded logs)"
+            )
         if self.aircraft is None and self.signals:
-            raise fail("signals", "bind truth-log channels only with an aircraft; recorded logs go under logs")
+            raise fail(
+                "signals", "bind truth-log channels only with an aircraft; recorded logs go under logs"
+            )
         if self.logs is not None:
             self.logs.check(model, fail)
             for failure, comps in self.logs.failures.items():

@@ -192,7 +192,8 @@ def row(ds: DatasetFlight, result: ReplayResult, structure: dict[str, Any]) -> d
             for n in raised[:6]
         ],
         "other_alarms_after_onset": [
-            {"residual": n, "first_alarm_after_onset_s": t, "sensitive_to_failure": False} for t, n in other[:6]
+            {"residual": n, "first_alarm_after_onset_s": t, "sensitive_to_failure": False}
+            for t, n in other[:6]
         ],
         "false_alarms_by": sorted(
             {n["residual"] for n in result.named_alarms() for t in n["alarms_s"] if a <= t < b}

@@ -69,7 +69,17 @@ def test_the_dead_airspeed_is_a_failed_sensor_and_its_residuals_leave_the_bank(u
 
 def test_a_topics_only_flight_runs_the_residuals_of_its_channels(unit: ReplayUnit) -> None:
     f = _flight(unit, ENGINE, vfr=False)
-    assert set(f.missing) == {"Va_m", "Vg_m", "thr_m", "h_dot_m", "climb_m", "wn_m", "we_m", "e_roll_m", "e_pitch_m"}
+    assert set(f.missing) == {
+        "Va_m",
+        "Vg_m",
+        "thr_m",
+        "h_dot_m",
+        "climb_m",
+        "wn_m",
+        "we_m",
+        "e_roll_m",
+        "e_pitch_m",
+    }
     why = unit.evaluable(f)
     assert all(w.endswith("(not logged)") for w in why.values() if w)
     assert sum(not w for w in why.values()) >= 5
