@@ -102,10 +102,21 @@ class ReplayUnit:
         return replace(self, bank=self.bank.with_parameters(values), parameters=params)  # type: ignore[attr-defined]
 
     def evaluate(self, flight: Flight):  # -> fdi.numeric.BankResult
-        """Residuals of a flight (NaN for the generators that read a signal it lacks)."""
+        """Residuals of a flight: NaN throughout for the generators that read a signal it does
+        not log or a channel the validity monitor failed (:meth:`evaluable`).
+
+        NaN inputs alone do not make every such residual NaN: a generator with an integrated
+        state keeps the state's previous value where its step cannot be taken, and its residual
+        stays finite; calibration must not pool those samples.
+        """
         bank = self.bank
         with np.errstate(all="ignore"):
-            return bank.run(flight.time, flight.inputs(tuple(bank.inputs)))  # type: ignore[attr-defined]
+            out = bank.run(flight.time, flight.inputs(tuple(bank.inputs)))  # type: ignore[attr-defined]
+        gone = [n for n, why in self.evaluable(flight).items() if why]
+        if gone:
+            nan = np.full(len(flight.time), np.nan)
+            out = replace(out, residuals={**out.residuals, **dict.fromkeys(gone, nan)})
+        return out
 
     def conditioned(self, result, time: np.ndarray, policy: ThresholdPolicy) -> dict[str, np.ndarray]:
         """Residuals wrapped (angles), tared over the policy's baseline and low-passed."""

@@ -83,6 +83,12 @@ def test_a_topics_only_flight_runs_the_residuals_of_its_channels(unit: ReplayUni
     why = unit.evaluable(f)
     assert all(w.endswith("(not logged)") for w in why.values() if w)
     assert sum(not w for w in why.values()) >= 5
+    # a residual that reads an unlogged channel is no sample, even where the generator's
+    # integrated state would keep it finite (it must not enter a calibration)
+    res = unit.evaluate(f).residuals
+    gone = [n for n, w in why.items() if w]
+    assert "r_nav_n_19_b" in gone and all(np.isnan(res[n]).all() for n in gone)
+    assert all(np.isfinite(res[n]).any() for n, w in why.items() if not w)
 
 
 def test_what_the_alfa_logs_can_show(unit: ReplayUnit) -> None:
