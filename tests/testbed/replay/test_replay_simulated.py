@@ -97,3 +97,19 @@ def test_cli_replay_of_simulated_logs(flown) -> None:
     ts = pd.read_parquet(folder / "timeseries.parquet")
     assert any(c.startswith("r:") for c in ts.columns) and any(c.startswith("hold:") for c in ts.columns)
     assert s["channels"]["not_logged"] == [] and s["bank"]["active"] > 0
+    assert s["calibration"]["cached"] is False and list((out / ".calibration").glob("replay-*.json"))
+    # the same logs again: the calibration comes from the cache, with the same thresholds
+    args = ["replay", str(csv), "--model", "propulsion_airdata", "--calibrate", *map(str, calib)]
+    assert main([*args, "--out", str(out), "--quiet", "--no-plot"]) == code
+    again = json.loads((folder / "summary.json").read_text())
+    assert again["calibration"]["cached"] is True
+    assert again["calibration"]["key"] == s["calibration"]["key"]
+    assert again["alarms"] == s["alarms"] and again["residuals"] == s["residuals"]
+    # one calibration log changed by one sample: another key (keyed by the logs' bytes)
+    df = pd.read_csv(calib[-1])
+    df.iloc[len(df) // 2, 1] += 1e-3
+    changed = tmp / "ff102_changed.csv"
+    df.to_csv(changed, index=False)
+    assert main([*args[:-1], str(changed), "--out", str(out), "--quiet", "--no-plot"]) in (0, 1)
+    third = json.loads((folder / "summary.json").read_text())
+    assert third["calibration"]["cached"] is False and third["calibration"]["key"] != s["calibration"]["key"]
