@@ -230,6 +230,13 @@ class LogMap:
     def __post_init__(self) -> None:
         if not self.formats:
             raise ScenarioError("logs.formats needs at least one log format")
+        if self.thresholds.sequential is not None:
+            # the sequential test (testbed.run.sequential) runs on a scenario's FDI unit, not yet
+            # on a replay's: refuse it here rather than deep in the calibration
+            raise ScenarioError(
+                "thresholds.sequential: testbed replay does not run the sequential test yet "
+                "(leave it out: replay calibrates the per-sample thresholds)"
+            )
 
     def check(self, model: StructuralModel, fail: Callable[[str, str], ScenarioError]) -> None:
         """Check every format against ``model`` (variables known, units convertible)."""
