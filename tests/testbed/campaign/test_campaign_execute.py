@@ -24,7 +24,9 @@ def test_results_in_completion_order_cover_every_task(engine: ProcessEngine) -> 
 def test_workers_are_reused_across_maps(engine: ProcessEngine) -> None:
     first = set(dict(engine.imap(pid, (), [(x,) for x in range(8)])).values())
     second = set(dict(engine.imap(pid, (), [(x,) for x in range(8)])).values())
-    assert len(first) <= 2 and first == second
+    # the same (at most two) processes serve both maps; which of them takes a task depends on
+    # the machine's load, so the two sets need not be equal
+    assert len(first | second) <= 2
 
 
 def test_a_dying_worker_crashes_only_its_own_task() -> None:
