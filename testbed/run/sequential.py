@@ -128,6 +128,11 @@ def _bounded(fdi: FdiSetup, name: str, logs: Sequence[Any], policy: ThresholdPol
 
 # --------------------------------------------------------------------------- calibration
 
+#: A residual is tested only when its innovations' correlation time is under 1 / MEMORY of the
+#: monitored calibration flight: then a flight holds at least MEMORY independent stretches of
+#: it, and its maxima over the flight are what the calibration saw.
+MEMORY = 10.0
+
 
 @dataclass(frozen=True)
 class SequentialCalibration:
@@ -223,7 +228,18 @@ def calibrate_sequential(
     )
     # the innovations' noise model whitens them and tells the residuals whose drift the filter
     # cannot hold (a unit root: integrating residuals on flights this long); the filter is
-    # calibrated again without those, until none is left
+    # calibrated again without those, until none is left. A correlation time tau = frame /
+    # (1 - sum a) is only shown stationary by flights many times longer: over a tenth of the
+    # monitored calibration flight (or the fixed limit), the residual is not tested
+    frame_s = float(np.median([np.median(np.diff(f.time)) for f in fr if len(f.time) > 1]))
+    monitored = float(np.median([f.time[-1] - max(policy.live_from, f.time[0]) for f in fr]))
+    by_length = 1.0 - frame_s / (monitored / MEMORY) if monitored > 0 else 0.0
+    limit = min(cfg.stationarity_limit, by_length)
+    limit_why = (
+        f"a tenth of the {monitored:.0f} s monitored on the calibration flights"
+        if by_length < cfg.stationarity_limit
+        else f"the stationarity limit {cfg.stationarity_limit:g}"
+    )
     for _ in range(4):
         tracker = calibrate_tracker(fr, biases, exclude=list(excluded), **kw)
         for n in fdi.names:
@@ -234,15 +250,15 @@ def calibrate_sequential(
                 "sequential calibration: every residual is excluded (drifting, degenerate or not finite)"
             )
         tracker = whiten_tracker(fr, tracker, biases, **kw, **wk)
-        drifting = {
-            n: sum(m.coefficients)
-            for n, m in tracker.ar.items()
-            if sum(m.coefficients) > cfg.stationarity_limit
-        }
+        drifting = {n: sum(m.coefficients) for n, m in tracker.ar.items() if sum(m.coefficients) > limit}
         if not drifting:
             break
         for n, a in drifting.items():
-            excluded[n] = f"drifting (innovations' AR coefficients sum to {a:.3f})"
+            tau = frame_s / (1.0 - a) if a < 1 else math.inf
+            excluded[n] = (
+                f"drifting (innovations' AR coefficients sum to {a:.3f}: a correlation time of "
+                f"{tau:.0f} s, over {limit_why})"
+            )
     else:
         raise SimulationError(
             "sequential calibration: residuals kept drifting after four passes of the stationarity rule"
