@@ -133,6 +133,17 @@ def summary(result: RunResult) -> dict[str, Any]:
         "filter": {k: getattr(flt, k) for k in flt.__dataclass_fields__},
         "in_sample_alarms": sum(cal.in_sample_alarms.values()),
     }
+    if pol.sequential is not None and cal.sequential:
+        seq = cal.sequential
+        lo, hi = seq.get("rate_interval", [0.0, "inf"])
+        out["calibration"]["sequential"] = {
+            "false_alarms_per_hour": seq["rate_per_hour"],
+            "rate_interval_per_hour": [lo, None if hi == "inf" else hi],
+            "exposure_h": _r(seq["exposure_h"], 4),
+            "tested": len(seq["thresholds"]),
+            "extrapolated": sum(1 for m in seq["methods"].values() if m == "gev"),
+            "warnings": list(seq.get("warnings", [])),
+        }
     out["bank"] = {
         "source": result.fdi.source,
         "size": len(result.fdi.names),
@@ -180,10 +191,20 @@ def human_summary(s: dict[str, Any]) -> str:
         lines.append(f"  {s['divergence']['reason']}")
         return "\n".join(lines)
     cal = s["calibration"]
-    lines.append(
-        f"  bank: {s['bank']['size']} residuals; thresholds from {cal['flights']} fault-free flights, "
-        f"level {cal['level']:.6f}, x{cal['margin']:g}, filter {cal['filter']['kind']}"
-    )
+    seq = cal.get("sequential")
+    if seq:
+        hi = seq["rate_interval_per_hour"][1]
+        lines.append(
+            f"  bank: {s['bank']['size']} residuals, {seq['tested']} tested by CUSUM on whitened innovations; "
+            f"thresholds for {seq['false_alarms_per_hour']:g} false alarms per hour from {cal['flights']} "
+            f"fault-free flights ({seq['exposure_h']:.2f} h; {seq['extrapolated']} extrapolated by GEV; "
+            f"95 % interval of the rate up to {'inf' if hi is None else f'{hi:.2g}'} per hour)"
+        )
+    else:
+        lines.append(
+            f"  bank: {s['bank']['size']} residuals; thresholds from {cal['flights']} fault-free flights, "
+            f"level {cal['level']:.6f}, x{cal['margin']:g}, filter {cal['filter']['kind']}"
+        )
     if s["detected"]:
         lines.append(f"  detected at {s['detection_time_s']:.2f} s (delay {s['detection_delay_s']:.2f} s)")
     elif s["faults"]:
