@@ -33,8 +33,9 @@ shift the back-EMF by about ``I dR``, and at a steady current they differ by les
 An ambiguity set is narrowed by the structural rules' own evidence when they used any (rule
 ``confirmed`` or ``consistent``: the hypothesis's emulated first responders fired, in the
 right direction, or at least none that should have fired stayed silent): the verdict is
-then the members of the set the rules keep (rule ``estimated-structural``). In
-consistency-based diagnosis a hypothesis is a diagnosis only if no test rejects it (Reiter
+then the members of the set the rules keep (rule ``estimated-structural``). A structurally
+consistent hypothesis without a declared fault parameter cannot be ranked, so it stays in
+the set. In consistency-based diagnosis a hypothesis is a diagnosis only if no test rejects it (Reiter
 1987); the estimation and the first-responder test are two such tests. The estimation
 block of the result keeps the full ranking and its margins.
 
@@ -407,6 +408,9 @@ def estimate_isolation(
         return EstimatedIsolation(
             fallback, None, (), (), level, None, "the calibration has no estimation block"
         )
+    if not cal.estimation.get("noise"):
+        why = cal.estimation.get("note") or "the calibration has no residual noise levels"
+        return EstimatedIsolation(fallback, None, (), (), level, None, why)
     ta = min(times)
     t_end = min(ta + WINDOW, float(log.time[-1]))
     if t_end - ta < MIN_WINDOW:
@@ -432,19 +436,27 @@ def estimate_isolation(
             "no consistent hypothesis is estimable",
         )
     sig = fdi.binding.signals_from(log, fdi.bank.inputs)
-    fit = FaultFit(
-        fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, t_end), reference=REFERENCE,
-        noise=_noise(cal), wrap=sorted(fdi.angle_residuals), decimate=DECIMATE,
-        correlation=_correlation(cal),
-    )  # fmt: skip
+    try:
+        fit = FaultFit(
+            fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, t_end), reference=REFERENCE,
+            noise=_noise(cal), wrap=sorted(fdi.angle_residuals), decimate=DECIMATE,
+            correlation=_correlation(cal),
+        )  # fmt: skip
+    except AnalysisError as exc:  # no usable residual or no reference window before the alarm
+        return EstimatedIsolation(
+            fallback, None, tuple(pool), unestimated, level, (ta, t_end), str(exc).removeprefix("fault estimation: ")
+        )
     flat = [m for h in estimable for m in models[h]]
     e = float(cal.estimation.get("model_error", 0.0))
     ranking = with_parameter_uncertainty(fit.rank(flat), flat, e / math.sqrt(3.0))
     v = verdict(ranking, level, model_error=e)
     by_name = {h.name: h for h in hyps}
-    chosen = v.candidates
-    rule = "estimated" if v.unique else "ambiguous"
-    if not v.unique and fallback.rule in ("confirmed", "consistent"):
+    # a hypothesis the binding gives no fault parameter is not ranked, so not ruled out
+    chosen = (*v.candidates, *unestimated)
+    unique = len(chosen) == 1
+    ambiguity = chosen
+    rule = "estimated" if unique else "ambiguous"
+    if not unique and fallback.rule in ("confirmed", "consistent"):
         kept = tuple(c for c in chosen if c in fallback.candidates)
         if kept and len(kept) < len(chosen):
             chosen, rule = kept, ("estimated-structural" if len(kept) == 1 else "ambiguous")
@@ -461,7 +473,7 @@ def estimate_isolation(
     )
     return EstimatedIsolation(
         iso, ranking, tuple(pool), unestimated, level, (ta, t_end), structural=fallback, floor=v.floor,
-        ambiguity=v.candidates,
+        ambiguity=ambiguity,
     )  # fmt: skip
 
 

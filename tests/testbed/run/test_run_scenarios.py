@@ -63,7 +63,9 @@ def test_the_papers_experiment(runs: dict[str, tuple[Path, dict]]) -> None:
     assert prop == "r_s22_18"
     assert r["peak_ratio_before_onset"] < 0.75
     assert 32.0 <= s["detection_time_s"] <= 32.5
-    assert s["isolation"]["rule"] == "estimated" and s["isolation"]["components"] == ["propeller"]
+    # the estimation names the propeller; c94 (no fault parameter) is left to the structural rules
+    assert s["isolation"]["rule"] in ("estimated", "estimated-structural")
+    assert s["isolation"]["components"] == ["propeller"]
     # the estimate: blade damage near the injected 0.5 (the FDI's C_T and C_P are off by up to
     # 10 %, so is the estimate), with an interval and a settling time after the alarm
     est = s["isolation"]["estimate"]
