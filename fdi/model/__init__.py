@@ -13,12 +13,17 @@ from .structural import Equation, StructuralModel, model_from_rows
 def load_model(path: str | Path) -> StructuralModel:
     """Load a native (``.yaml``/``.yml``) or neutral (``.json``) model file.
 
+    A bare name (``fixed_wing_uav``, no suffix or slash) is a packaged model
+    (:func:`fdi.resources.model_path`).
+
     Raises
     ------
     ModelError
         For a missing file, an unknown extension or any error in the file.
     """
-    p = Path(path)
+    from fdi.resources import model_path
+
+    p = model_path(path)
     if p.suffix in (".yaml", ".yml"):
         return load_native_model(p)
     if p.suffix == ".json":

@@ -6,6 +6,7 @@
     description: Separately excited DC motor with a speed sensor.
     parameters:
       file: motor_params.yaml        # optional, relative to this file; nested groups are flattened
+      # resource: testbed.data.aircraft/skywalker2013/parameters.yaml   (a packaged file instead)
       values: {R: 1.0, L: 0.01}      # optional inline values, override the file
     variables:
       unknown:
@@ -220,8 +221,20 @@ def _derivatives(doc: YamlDoc, spec: Any, variables: dict[str, Variable]) -> dic
 
 
 def _parameters(doc: YamlDoc, spec: Any, base_dir: Path) -> dict[str, float]:
-    spec = check_mapping(doc, spec, ("parameters",), allowed=("file", "files", "values"), error=ModelError)
+    spec = check_mapping(
+        doc, spec, ("parameters",), allowed=("file", "files", "resource", "values"), error=ModelError
+    )
     values: dict[str, float] = {}
+    if "resource" in spec:  # a file shipped inside an installed package (fdi.resources)
+        from fdi.resources import resource_path
+
+        ref = spec["resource"]
+        if not isinstance(ref, str):
+            raise doc.fail(ModelError, ("parameters", "resource"), "expected 'package/relative/path'")
+        try:
+            values.update(load_parameter_file(resource_path(ref)))
+        except ModelError as exc:
+            raise doc.fail(ModelError, ("parameters", "resource"), str(exc)) from None
     files = spec.get("files") or ([spec["file"]] if "file" in spec else [])
     for _k, f in enumerate(files):
         if not isinstance(f, str):

@@ -22,7 +22,7 @@ notes: >
   of the parameter file are the integrals of x*y dm etc. (Beard & McLain); the inertia tensor
   elements j_xy, j_xz, ... used here are their negatives.
 parameters:
-  file: ../../aircraft/skywalker2013/parameters.yaml
+  resource: testbed.data.aircraft/skywalker2013/parameters.yaml
 variables:
   unknown:
     # --- kinematics (Table I)

@@ -15,7 +15,7 @@ notes: >
   IX, restricted to what these seven sensors can check. The battery and ESC are left out (their
   open-circuit voltage is not measured, so they could not be diagnosed anyway).
 parameters:
-  file: ../../aircraft/skywalker2013/parameters.yaml
+  resource: testbed.data.aircraft/skywalker2013/parameters.yaml
 variables:
   unknown:
     - {name: n, unit: rev/s, range: [10.0, 250.0], description: "propeller speed (the dynamic state)"}

@@ -72,7 +72,9 @@ _SO_NAME = re.compile(r"bank_[0-9a-f]{24}\.so")
 
 def code_version() -> str:
     """Hash of the code that determines generated kernels (invalidates stale manifests)."""
-    root = Path(__file__).resolve().parents[1]
+    from fdi.resources import package_dir
+
+    root = package_dir("fdi")
     h = hashlib.sha256()
     for rel in _CODE_FILES:
         h.update((root / rel).read_bytes())

@@ -33,8 +33,8 @@ class ConditionedSearch:
     Examples
     --------
     >>> from fdi.model import load_model
-    >>> from pathlib import Path
-    >>> m = load_model(Path(__file__).parents[1] / "models" / "examples" / "dc_motor.yaml")
+    >>> from fdi.resources import models_dir
+    >>> m = load_model(models_dir() / "examples" / "dc_motor.yaml")
     >>> search = ConditionedSearch(m)
     >>> search.edges, search.build(["e1", "e2", "e3", "e4", "e5", "e6", "d_I", "d_w"], "e6").well_conditioned
     ((), True)

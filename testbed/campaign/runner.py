@@ -56,7 +56,9 @@ Log = Callable[[str], None]
 def campaign_code_version() -> str:
     """The pipeline's code version plus the campaign modules that shape a row."""
     h = hashlib.sha256(code_version().encode())
-    here = Path(__file__).resolve().parents[1]  # the testbed package
+    from fdi.resources import package_dir
+
+    here = package_dir("testbed")
     for name in ROW_MODULES:
         h.update((here / name).read_bytes())
     return h.hexdigest()[:16]

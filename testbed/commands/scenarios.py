@@ -7,8 +7,6 @@ import json
 import textwrap
 from pathlib import Path
 
-SCENARIO_DIR = Path(__file__).resolve().parents[2] / "scenarios"
-
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
@@ -26,7 +24,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         choices=("scenario", "campaign", "binding"),
         help="print a file format's JSON Schema (default: scenario)",
     )
-    p.add_argument("--dir", type=Path, default=SCENARIO_DIR, help="scenario folder")
+    p.add_argument("--dir", type=Path, default=None, help="scenario folder (default: the shipped scenarios)")
     p.set_defaults(func=run)
 
 
@@ -37,7 +35,11 @@ def run(args: argparse.Namespace) -> int:
     if args.schema:
         print(json.dumps(schema(args.schema), indent=1))
         return 0
-    files = sorted(args.dir.glob("*.yaml"))
+    from testbed.data import scenario_dir
+
+    shipped = args.dir is None
+    folder = scenario_dir() if shipped else args.dir
+    files = sorted(folder.glob("*.yaml"))
     for f in files:
         s = load_scenario(f)
         faults = (
@@ -48,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
             )
             or "fault-free"
         )
-        print(f"{f.relative_to(args.dir.parent) if args.dir == SCENARIO_DIR else f}")
+        print(f.stem if shipped else f)
         print(f"  {s.name}: {s.truth.duration:g} s, seed {s.seed}; {faults}")
         for line in textwrap.wrap(s.description, 96):
             print(f"    {line}")

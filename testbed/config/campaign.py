@@ -719,9 +719,11 @@ def load_campaign(path: str | Path) -> Campaign:
     CampaignError
         ``file:line: key.path: message`` for the first problem (missing file, malformed
         YAML, unknown key, a dispersion outside what the base scenario or the fault kind
-        accepts).
+        accepts). A bare name (``prop_blade_mc``) is a shipped campaign.
     """
-    return parse_campaign(read_document(path, "campaign", CampaignError))
+    from testbed.data import campaign_path
+
+    return parse_campaign(read_document(campaign_path(path), "campaign", CampaignError))
 
 
 def campaign_from_text(text: str, *, source: str = "<campaign>", base_dir: Path | None = None) -> Campaign:

@@ -32,7 +32,7 @@ from testbed.errors import ScenarioError
 from testbed.fields import CONFIG, FieldError, Spec, check_fields, fail
 from testbed.truth import FaultSpec, TruthConfig
 from testbed.truth.channels import LOG_CHANNELS
-from testbed.truth.parameters import AIRCRAFT_ROOT, DEFAULT_AIRCRAFT
+from testbed.truth.parameters import DEFAULT_AIRCRAFT
 
 from .loader import build, read_document, shorthand
 from .truth import FaultEntry, Flight, SensorName, SensorOverride, sensor_specs, truth_config
@@ -48,8 +48,6 @@ Integrator = Literal["rk4", "euler", "trapezoidal", "backward-euler"]
 INTEGRATORS: tuple[str, ...] = get_args(Integrator)
 #: A portable file name: scenario and campaign names become result folder names.
 NAME_PATTERN = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}")
-#: Folder of the packaged FDI models (``model: fixed_wing_uav`` means ``fdi/models/fixed_wing_uav.yaml``).
-MODELS_ROOT = Path(__file__).resolve().parents[2] / "fdi" / "models"
 DEFAULT_MODEL = "fixed_wing_uav"
 
 
@@ -412,21 +410,27 @@ def bank_file(model: Path) -> Path:
 
 def known_aircraft() -> list[str]:
     """The aircraft the truth model can fly (folders of ``aircraft/`` with their XML)."""
-    return sorted(p.name for p in AIRCRAFT_ROOT.iterdir() if (p / f"{p.name}.xml").is_file())
+    from testbed.data import aircraft_dir
+
+    return sorted(p.name for p in aircraft_dir().iterdir() if (p / f"{p.name}.xml").is_file())
 
 
 def resolve_model(value: str, base: Path) -> Path:
-    """``fixed_wing_uav`` -> the packaged model; anything with a suffix or a slash -> a path
-    relative to the scenario file's folder."""
-    if "/" not in value and "." not in value:
-        return MODELS_ROOT / f"{value}.yaml"
+    """``fixed_wing_uav`` -> the packaged model (``fdi/models/fixed_wing_uav.yaml``); anything
+    with a suffix or a slash -> a path relative to the scenario file's folder."""
+    from fdi.resources import is_bare_name, models_dir
+
+    if is_bare_name(value):
+        return models_dir() / f"{value}.yaml"
     p = Path(value)
     return p if p.is_absolute() else (base / p)
 
 
 def packaged_models() -> list[str]:
     """Names of the packaged FDI models."""
-    return sorted(p.stem for p in MODELS_ROOT.glob("*.yaml") if not p.name.endswith(".binding.yaml"))
+    from fdi.resources import packaged_models as names
+
+    return names()
 
 
 @dataclass(frozen=True)
@@ -456,8 +460,11 @@ def truth_scenario(doc: YamlDoc) -> TruthScenario:
 
 
 def load_truth_scenario(path: str | Path) -> TruthScenario:
-    """Read the truth side of a scenario file (see :func:`truth_scenario`)."""
-    return truth_scenario(read_document(path, "scenario"))
+    """Read the truth side of a scenario file (see :func:`truth_scenario`); a bare name is a
+    shipped scenario."""
+    from testbed.data import scenario_path
+
+    return truth_scenario(read_document(scenario_path(path), "scenario"))
 
 
 def parse_scenario(doc: YamlDoc, *, base: Path | None = None) -> Scenario:
@@ -479,7 +486,9 @@ def parse_scenario(doc: YamlDoc, *, base: Path | None = None) -> Scenario:
         raise doc.fail(E, ("model",), "expected a model name or file")
     model = resolve_model(f.model, base)
     if not model.is_file():
-        hint = did_you_mean(f.model, packaged_models()) if model.parent == MODELS_ROOT else ""
+        from fdi.resources import is_bare_name
+
+        hint = did_you_mean(f.model, packaged_models()) if is_bare_name(f.model) else ""
         raise doc.fail(E, ("model",), f"model file not found: {model}{hint}")
     model = model.resolve()
     bank = f.fdi.bank
@@ -509,8 +518,11 @@ def load_scenario(path: str | Path) -> Scenario:
     ScenarioError
         ``file:line: key.path: message`` for the first problem (missing file, malformed
         YAML, unknown key, wrong type, out-of-range value, missing model or bank file).
+        A bare name (``prop_blade``, no suffix or slash) is a shipped scenario.
     """
-    return parse_scenario(read_document(path, "scenario"))
+    from testbed.data import scenario_path
+
+    return parse_scenario(read_document(scenario_path(path), "scenario"))
 
 
 def scenario_from_text(text: str, *, source: str = "<scenario>", base: Path | None = None) -> Scenario:

@@ -19,17 +19,16 @@ from fdi.model import StructuralModel
 from fdi.resgen import ResidualGenerator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash, write_bank_spec
 
-ROOT = Path(__file__).resolve().parents[2]
-#: Sources whose change invalidates every calibration.
+#: Sources whose change invalidates every calibration: (installed package, glob inside it).
 CODE_GLOBS = (
-    "testbed/truth/**/*.py",
-    "testbed/run/calibration.py",
-    "testbed/run/detection.py",
-    "testbed/run/bank.py",
-    "testbed/run/sensitivity.py",
-    "fdi/numeric/**/*.py",
-    "aircraft/**/*.xml",
-    "aircraft/**/*.yaml",
+    ("testbed", "truth/**/*.py"),
+    ("testbed", "run/calibration.py"),
+    ("testbed", "run/detection.py"),
+    ("testbed", "run/bank.py"),
+    ("testbed", "run/sensitivity.py"),
+    ("fdi", "numeric/**/*.py"),
+    ("testbed.data.aircraft", "**/*.xml"),
+    ("testbed.data.aircraft", "**/*.yaml"),
 )
 
 
@@ -40,11 +39,14 @@ def code_version() -> str:
     from testbed import __version__
 
     h = hashlib.sha256(__version__.encode())
-    for pattern in CODE_GLOBS:
-        for p in sorted(ROOT.glob(pattern)):
+    from fdi.resources import package_dir
+
+    for package, pattern in CODE_GLOBS:
+        root = package_dir(package)
+        for p in sorted(root.glob(pattern)):
             if "__pycache__" in p.parts:
                 continue
-            h.update(str(p.relative_to(ROOT)).encode())
+            h.update(f"{package}/{p.relative_to(root).as_posix()}".encode())
             h.update(p.read_bytes())
     return h.hexdigest()[:16]
 

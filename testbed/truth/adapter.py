@@ -16,7 +16,6 @@ import jsbsim
 
 from testbed.errors import SimulationError
 
-from .parameters import REPO_ROOT
 from .units import FT, K_PER_RANKINE, KGM3_PER_SLUGFT3, N_PER_LBF, PA_PER_PSF, W_PER_FTLBFPS
 
 #: Raw per-sample reads: (key, JSBSim property, factor to SI). Order is the log row layout.
@@ -139,7 +138,8 @@ class JSBSimAdapter:
         Frame time step [s]. It is set *before* loading: JSBSim's PID, integrator and
         actuator components capture the time step when they are built.
     root
-        Repository root holding ``aircraft/``.
+        Folder holding one sub-folder per aircraft (default: the packaged
+        :func:`testbed.data.aircraft_dir`).
 
     Raises
     ------
@@ -147,12 +147,17 @@ class JSBSimAdapter:
         If the model does not load or a property the testbed needs does not exist.
     """
 
-    def __init__(self, aircraft: str, dt: float, *, root: Path = REPO_ROOT) -> None:
+    def __init__(self, aircraft: str, dt: float, *, root: Path | None = None) -> None:
         _silence_jsbsim()
-        folder = root / "aircraft" / aircraft
+        if root is None:
+            from testbed.data import aircraft_dir
+
+            root = aircraft_dir()
+        folder = root / aircraft
         if not (folder / f"{aircraft}.xml").is_file():
             raise SimulationError(f"{folder / (aircraft + '.xml')}: JSBSim aircraft file not found")
-        self.fdm = jsbsim.FGFDMExec(str(root), None)
+        self.fdm = jsbsim.FGFDMExec(str(root.parent), None)
+        self.fdm.set_aircraft_path(str(root))
         self.fdm.set_dt(dt)
         try:
             ok = self.fdm.load_model(aircraft)

@@ -83,7 +83,7 @@ import sys
 from collections.abc import Mapping
 from pathlib import Path
 
-from .parameters import AIRCRAFT_ROOT, DEFAULT_AIRCRAFT, AircraftParameters, load_parameters
+from .parameters import DEFAULT_AIRCRAFT, AircraftParameters, load_parameters
 from .xml_common import HEADER, SURFACES, num
 from .xml_systems import render_actuators, render_autopilot, render_motor
 
@@ -390,8 +390,15 @@ def render_all(p: AircraftParameters, name: str = DEFAULT_AIRCRAFT) -> dict[str,
     }
 
 
-def build(name: str = DEFAULT_AIRCRAFT, *, root: Path = AIRCRAFT_ROOT, check: bool = False) -> list[Path]:
-    """Write (or with ``check`` compare) the generated files; return those that differ."""
+def build(name: str = DEFAULT_AIRCRAFT, *, root: Path | None = None, check: bool = False) -> list[Path]:
+    """Write (or with ``check`` compare) the generated files; return those that differ.
+
+    ``root`` holds one folder per aircraft (default: :func:`testbed.data.aircraft_dir`).
+    """
+    if root is None:
+        from testbed.data import aircraft_dir
+
+        root = aircraft_dir()
     folder = root / name
     params = load_parameters(folder / "parameters.yaml")
     stale = []

@@ -16,16 +16,14 @@ from fdi.errors import did_you_mean
 from fdi.yamlio import YamlDoc, load_yaml
 from testbed.errors import SimulationError
 
-#: Repository root (``testbed/truth/parameters.py`` -> three levels up).
-REPO_ROOT = Path(__file__).resolve().parents[2]
-#: Folder holding one sub-folder per JSBSim aircraft.
-AIRCRAFT_ROOT = REPO_ROOT / "aircraft"
 DEFAULT_AIRCRAFT = "skywalker2013"
 
 
 def parameters_path(aircraft: str = DEFAULT_AIRCRAFT) -> Path:
-    """Path of ``aircraft/<aircraft>/parameters.yaml``."""
-    return AIRCRAFT_ROOT / aircraft / "parameters.yaml"
+    """Path of ``aircraft/<aircraft>/parameters.yaml`` (the packaged aircraft data)."""
+    from testbed.data import aircraft_dir
+
+    return aircraft_dir() / aircraft / "parameters.yaml"
 
 
 @dataclass(frozen=True)

@@ -6,8 +6,9 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
+from testbed.data import aircraft_dir
 from testbed.truth.build_aircraft import J_GRID, build, cp, ct, render_all
-from testbed.truth.parameters import AIRCRAFT_ROOT, DEFAULT_AIRCRAFT
+from testbed.truth.parameters import DEFAULT_AIRCRAFT
 
 
 def test_generated_files_are_up_to_date() -> None:
@@ -18,7 +19,7 @@ def test_generated_files_are_up_to_date() -> None:
 def test_regeneration_is_byte_identical(params) -> None:
     files = render_all(params)
     for rel, text in files.items():
-        assert (AIRCRAFT_ROOT / DEFAULT_AIRCRAFT / rel).read_bytes() == text.encode("utf-8"), rel
+        assert (aircraft_dir() / DEFAULT_AIRCRAFT / rel).read_bytes() == text.encode("utf-8"), rel
     assert render_all(params) == files  # deterministic
 
 

@@ -1,0 +1,108 @@
+"""Data shipped inside the installed packages, found with :mod:`importlib.resources`.
+
+The packaged models live in ``fdi/models/`` (each with its ``.bank.json`` and
+``.binding.yaml``, and ``examples/``). They are located through the import system, never
+through a path computed from the source layout, so an installed wheel, an editable install
+and a source checkout all find the same files.
+
+>>> (models_dir() / "fixed_wing_uav.yaml").is_file()
+True
+>>> "fixed_wing_uav" in packaged_models()
+True
+"""
+
+from __future__ import annotations
+
+import re
+from importlib import resources
+from pathlib import Path
+
+from .errors import ModelError, TestbedError, did_you_mean
+
+#: Top-level packages whose data a model file may name (``parameters: {resource: ...}``):
+#: naming any other package would import it, and a data file runs no code.
+TRUSTED_PACKAGES: tuple[str, ...] = ("fdi", "testbed")
+_DOTTED = re.compile(r"[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*")
+
+
+def package_dir(package: str, *parts: str) -> Path:
+    """The folder ``parts`` inside an installed ``package``, as a file-system path.
+
+    Raises
+    ------
+    TestbedError
+        If the package is installed as a zip archive (its data has no folder).
+    """
+    root = resources.files(package)
+    for part in parts:
+        root = root / part
+    if not isinstance(root, Path):  # a zipped install: the data cannot be handed to JSBSim or a C compiler
+        raise TestbedError(f"{package} is installed as an archive; install it into a folder (pip install)")
+    return root
+
+
+def models_dir() -> Path:
+    """The folder of the packaged FDI models (``fdi/models``)."""
+    return package_dir("fdi", "models")
+
+
+def packaged_models() -> list[str]:
+    """Names of the packaged FDI models (``fixed_wing_uav``, ...)."""
+    return sorted(p.stem for p in models_dir().glob("*.yaml") if not p.name.endswith(".binding.yaml"))
+
+
+def is_bare_name(value: str) -> bool:
+    """``True`` for ``fixed_wing_uav``, ``False`` for ``models/x.yaml`` or ``x.yaml``."""
+    return "/" not in value and "\\" not in value and "." not in value
+
+
+def model_path(value: str | Path) -> Path:
+    """``fixed_wing_uav`` -> the packaged model file; anything else is a path, returned as is.
+
+    A bare name that is also an existing file in the working directory is that file.
+
+    Raises
+    ------
+    ModelError
+        For a bare name that names no packaged model (with a did-you-mean hint).
+    """
+    text = str(value)
+    if not is_bare_name(text) or Path(text).is_file():
+        return Path(value)
+    path = models_dir() / f"{text}.yaml"
+    if not path.is_file():
+        known = packaged_models()
+        raise ModelError(
+            f"no packaged model '{text}'{did_you_mean(text, known)} (packaged: {', '.join(known)}; "
+            "or give a file path)"
+        )
+    return path
+
+
+def resource_path(reference: str) -> Path:
+    """The file a ``package/relative/path`` reference names inside an installed package.
+
+    Only the :data:`TRUSTED_PACKAGES` (and their sub-packages) can be named.
+
+    >>> resource_path("testbed.data.aircraft/skywalker2013/parameters.yaml").name
+    'parameters.yaml'
+
+    Raises
+    ------
+    ModelError
+        If the reference is malformed, names another package, or the file does not exist.
+    """
+    package, _, rel = reference.partition("/")
+    if not _DOTTED.fullmatch(package) or not rel or ".." in Path(rel).parts:
+        raise ModelError(f"expected 'package/relative/path', got {reference!r}")
+    if package.split(".")[0] not in TRUSTED_PACKAGES:
+        raise ModelError(
+            f"{reference!r}: only data of the packages {', '.join(TRUSTED_PACKAGES)} can be named"
+        )
+    try:
+        path = package_dir(package) / rel
+    except ModuleNotFoundError:
+        raise ModelError(f"{reference!r}: package '{package}' is not installed") from None
+    if not path.is_file():
+        raise ModelError(f"{reference!r}: no such file ({path})")
+    return path
