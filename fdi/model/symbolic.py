@@ -106,3 +106,27 @@ class SymbolicData:
     def residual(self, equation: str) -> sp.Expr:
         """``lhs - rhs`` of an equation."""
         return self.equations[equation].residual
+
+    def equation_unit(self, equation: str) -> str:
+        """The unit of an equation's residual ``lhs - rhs`` ('' when it cannot be told).
+
+        A dimensionally homogeneous equation has the unit of each of its terms, so the unit of
+        the first term that is a (scaled) non-parameter variable of declared unit is the
+        equation's (the model declares no parameter units, so ``J*dw`` tells nothing).
+
+        Examples
+        --------
+        >>> from fdi.model import native_model_from_text
+        >>> m = native_model_from_text(
+        ...     "name: t\\nvariables: {unknown: [{name: w, unit: rev/s}], measured: [{name: y, unit: rev/s}]}\\n"
+        ...     "equations: [{id: e1, eq: 'y = 2*w'}]"
+        ... )
+        >>> m.symbolic.equation_unit("e1")
+        'rev/s'
+        """
+        for term in sp.Add.make_args(self.equations[equation].residual):
+            _, rest = term.as_coeff_Mul()
+            var = self.variables.get(str(rest)) if isinstance(rest, sp.Symbol) else None
+            if var is not None and var.role is not Role.PARAMETER and var.unit:
+                return var.unit
+        return ""

@@ -84,7 +84,7 @@ def plot_delay_ecdf(
         if fam is not None:
             groups += [(bin_label(lo, hi), sel) for (lo, hi), sel in binned(fam, fr)]
         for k, (label, sel) in enumerate(groups):
-            x, _ = ecdf([r.detection_delay for r in sel if r.detected and r.detection_delay is not None])
+            x, _ = ecdf([r.detection_delay_s for r in sel if r.detected and r.detection_delay_s is not None])
             if not sel:
                 continue
             y = [(i + 1) / len(sel) for i in range(len(x))]

@@ -16,7 +16,6 @@ run never stops a campaign. A row holds nothing that depends on the machine or t
 
 from __future__ import annotations
 
-import json
 import time
 import traceback
 from collections.abc import Sequence
@@ -52,7 +51,7 @@ class Row:
     fault_kind: str | None
     fault_target: str | None
     magnitude: float | None
-    onset: float | None
+    onset_s: float | None
     wind_north: float
     wind_east: float
     turbulence: str  #: level
@@ -63,17 +62,17 @@ class Row:
     flown_s: float | None = None  #: logged flight time
     exposure_s: float | None = None  #: monitored time in which an alarm is false
     detected: bool | None = None
-    detection_time: float | None = None
-    detection_delay: float | None = None
+    detection_time_s: float | None = None
+    detection_delay_s: float | None = None
     false_alarms: int | None = None  #: alarms (rising edges, all residuals) before the onset
-    first_false_alarm: float | None = None
+    first_false_alarm_s: float | None = None
     triggered: tuple[str, ...] = ()  #: residuals that alarmed, in order of first alarm
     injected: tuple[str, ...] = ()  #: hypotheses of the injected fault
     injected_components: tuple[str, ...] = ()
     candidates: tuple[str, ...] = ()  #: diagnosed hypotheses
     components: tuple[str, ...] = ()  #: their components
     isolation_rule: str = ""
-    isolation_time: float | None = None
+    isolation_time_s: float | None = None
     isolation_correct: bool | None = None
     critical_pre: float | None = None  #: largest multiplier with an alarm before the onset
     critical_post: float | None = None  #: largest multiplier with an alarm from the onset on
@@ -104,23 +103,129 @@ class Row:
         return cls(**kw)
 
     def to_record(self) -> dict[str, Any]:
-        """Flat form for a table: sequences and mappings as JSON text."""
-        d = self.to_json()
-        return {
-            k: (json.dumps(v, sort_keys=True) if isinstance(v, (list, dict)) else v) for k, v in d.items()
-        }
+        """One record of ``rows.parquet``: lists and mappings kept native (:func:`rows_table`)."""
+        rec = self.to_json()
+        rec["magnitude_unit"] = magnitude_unit(self.fault_kind, self.fault_target)
+        return rec
 
     @classmethod
     def from_record(cls, rec: dict[str, Any]) -> Row:
-        d = dict(rec)
-        for f in fields(cls):
-            if f.name in JSON_COLUMNS:
-                d[f.name] = json.loads(d[f.name])
+        """The row of a ``rows.parquet`` record (Arrow maps arrive as lists of pairs)."""
+        d = {f.name: rec[f.name] for f in fields(cls)}
+        for name in MAP_COLUMNS:
+            if isinstance(d[name], list):
+                d[name] = dict(d[name])
         return cls.from_json(d)
 
 
-#: Row fields stored as JSON text in a table.
-JSON_COLUMNS = frozenset(f.name for f in fields(Row) if str(f.type).startswith(("tuple", "dict")))
+#: Row fields that are mappings (Arrow ``map<string, double>`` in ``rows.parquet``).
+MAP_COLUMNS = frozenset(f.name for f in fields(Row) if str(f.type).startswith("dict"))
+
+_ARROW_TYPES = {
+    "str": "string",
+    "str | None": "string",
+    "int": "int64",
+    "int | None": "int64",
+    "float": "float64",
+    "float | None": "float64",
+    "bool | None": "bool",
+    "tuple[str, ...]": "list<string>",
+    "dict[str, float]": "map<string, double>",
+}
+_THRESHOLD_MULTIPLIER = "1"  # in units of the calibrated threshold
+#: ``rows.parquet`` column -> (unit, description); "1" a ratio or count, "-" a label or flag.
+ROW_FIELDS: dict[str, tuple[str, str]] = {
+    "run_id": ("-", "run id: group and index"),
+    "group": ("-", "faulty or fault_free"),
+    "index": ("1", "index of the run in its group"),
+    "unit": ("1", "the FDI unit that scored the run"),
+    "status": ("-", "ok, diverged, error or crashed"),
+    "reason": ("-", "why the run is not ok"),
+    "flight_seed": ("1", "seed of the flight"),
+    "parameter_seed": ("1", "seed of the FDI unit's parameter errors"),
+    "family": ("-", "kind:target of the injected fault"),
+    "fault_kind": ("-", "fault kind"),
+    "fault_target": ("-", "fault target"),
+    "magnitude": ("see magnitude_unit", "fault magnitude, in the fault kind's unit"),
+    "magnitude_unit": ("-", "unit of magnitude for this row's fault kind"),
+    "onset_s": ("s", "fault onset on the log clock"),
+    "wind_north": ("m/s", "mean wind, north component"),
+    "wind_east": ("m/s", "mean wind, east component"),
+    "turbulence": ("-", "Dryden turbulence level"),
+    "turbulence_w20": ("m/s", "Dryden intensity: wind speed at 20 ft, 0 when off"),
+    "parameter_error": ("1", "relative FDI parameter error bound"),
+    "bias_scale": ("1", "scale of every sensor turn-on bias"),
+    "noise_scale": ("1", "scale of every sensor noise"),
+    "flown_s": ("s", "logged flight time"),
+    "exposure_s": ("s", "monitored time in which an alarm is false"),
+    "detected": ("-", "an alarm from the onset on (faulty runs)"),
+    "detection_time_s": ("s", "first alarm from the onset on"),
+    "detection_delay_s": ("s", "detection time minus onset"),
+    "false_alarms": ("1", "alarms (rising edges, all residuals) before the onset"),
+    "first_false_alarm_s": ("s", "first false alarm"),
+    "triggered": ("-", "residuals that alarmed, in order of first alarm"),
+    "injected": ("-", "isolation hypotheses of the injected fault"),
+    "injected_components": ("-", "components of the injected fault"),
+    "candidates": ("-", "diagnosed hypotheses"),
+    "components": ("-", "components of the diagnosed hypotheses"),
+    "isolation_rule": ("-", "how the diagnosis was reached"),
+    "isolation_time_s": ("s", "time the diagnosis settled"),
+    "isolation_correct": ("-", "the diagnosis names the injected component only"),
+    "critical_pre": (_THRESHOLD_MULTIPLIER, "largest threshold multiplier with an alarm before the onset"),
+    "critical_post": (_THRESHOLD_MULTIPLIER, "largest threshold multiplier with an alarm from the onset on"),
+    "critical_pre_residuals": (_THRESHOLD_MULTIPLIER, "residual -> its critical multiplier before the onset"),
+    "critical_post_residuals": (_THRESHOLD_MULTIPLIER, "residual -> its critical multiplier after the onset"),
+}
+
+
+def magnitude_unit(kind: str | None, target: str | None) -> str | None:
+    """The unit of a fault kind's magnitude on a target (None for a fault-free run)."""
+    if kind is None:
+        return None
+    from types import SimpleNamespace
+
+    from testbed.truth.log import fault_unit
+
+    try:
+        return fault_unit(SimpleNamespace(kind=kind, target=target or ""))  # type: ignore[arg-type]
+    except KeyError:
+        return None
+
+
+def arrow_schema() -> Any:
+    """The Arrow schema of ``rows.parquet``: native lists, maps and booleans, a unit on every column."""
+    import pyarrow as pa
+
+    kinds = {
+        "string": pa.string(),
+        "int64": pa.int64(),
+        "float64": pa.float64(),
+        "bool": pa.bool_(),
+        "list<string>": pa.list_(pa.string()),
+        "map<string, double>": pa.map_(pa.string(), pa.float64()),
+    }
+    types = {f.name: kinds[_ARROW_TYPES[str(f.type)]] for f in fields(Row)}
+    types["magnitude_unit"] = pa.string()
+    order = [f.name for f in fields(Row)]
+    order.insert(order.index("magnitude") + 1, "magnitude_unit")
+    return pa.schema(
+        [
+            pa.field(n, types[n], metadata={"unit": ROW_FIELDS[n][0], "description": ROW_FIELDS[n][1]})
+            for n in order
+        ]
+    )
+
+
+def rows_table(rows: Sequence[Row]) -> Any:
+    """The rows as an Arrow table with :func:`arrow_schema`."""
+    import pyarrow as pa
+
+    schema = arrow_schema()
+    records = [r.to_record() for r in rows]
+    for rec in records:
+        for name in MAP_COLUMNS:
+            rec[name] = sorted(rec[name].items())
+    return pa.Table.from_pylist(records, schema=schema)
 
 
 @dataclass(frozen=True)
@@ -145,7 +250,7 @@ def _draw_fields(draw: RunDraw, scenario: Scenario) -> dict[str, Any]:
         "fault_kind": fam.kind if fam else None,
         "fault_target": fam.target if fam else None,
         "magnitude": draw.magnitude,
-        "onset": draw.onset,
+        "onset_s": draw.onset,
         "wind_north": w.north,
         "wind_east": w.east,
         "turbulence": scenario.truth.turbulence.level,
@@ -188,17 +293,17 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
         flown_s=float(log.time[-1]),
         exposure_s=round(det.false_alarm_window, 9),
         detected=det.detected if scenario.faults else None,
-        detection_time=det.detection_time,
-        detection_delay=det.detection_delay,
+        detection_time_s=det.detection_time,
+        detection_delay_s=det.detection_delay,
         false_alarms=det.false_alarms,
-        first_false_alarm=min(false_times) if false_times else None,
+        first_false_alarm_s=min(false_times) if false_times else None,
         triggered=tuple(d.name for d in trig),
         injected=tuple(injected),
         injected_components=tuple(sorted({by_name[h].component for h in injected if h in by_name})),
         candidates=iso.candidates,
         components=iso.components,
         isolation_rule=iso.rule,
-        isolation_time=iso.time,
+        isolation_time_s=iso.time,
         isolation_correct=(
             bool(verdict["isolation"]["correct"]) if scenario.faults and det.detected else None
         ),

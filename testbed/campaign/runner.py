@@ -78,10 +78,10 @@ class CampaignResult:
     timings: dict[str, float] = field(default_factory=dict)  #: wall-clock seconds per phase
 
     def rows_frame(self) -> Any:
-        """The rows as a pandas DataFrame (sequences as JSON text)."""
-        import pandas as pd
+        """The rows as a pandas DataFrame (the columns of ``rows.parquet``)."""
+        from .rows import rows_table
 
-        return pd.DataFrame([r.to_record() for r in self.rows])
+        return rows_table(self.rows).to_pandas()
 
 
 def _bar(total: int, initial: int, desc: str, enabled: bool) -> Any:

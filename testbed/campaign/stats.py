@@ -1,4 +1,4 @@
-"""Campaign statistics from the stored rows (REFERENCE.md, "FDI evaluation metrics").
+"""Campaign statistics from the stored rows (the metrics and intervals cited below).
 
 * Detection probability per fault family and magnitude bin: detected faulty runs over
   scored faulty runs, with the Wilson score interval (:func:`wilson`). Its *chance* level is
@@ -41,6 +41,8 @@ from testbed.config.campaign import FaultFamily, dispersion_bins, dispersion_fro
 
 from .rows import Row
 
+#: Version of the campaign ``summary.json`` layout (``testbed/schemas/campaign-summary.schema.json``).
+SUMMARY_SCHEMA_VERSION = 1
 NO_ALARM = "(no alarm)"
 FAULT_FREE = "none (fault-free)"
 
@@ -201,7 +203,7 @@ def _proportion(k: int, n: int, conf: float) -> dict[str, Any]:
 
 
 def _delays(rows: Sequence[Row]) -> dict[str, Any]:
-    d = [r.detection_delay for r in rows if r.detected and r.detection_delay is not None]
+    d = [r.detection_delay_s for r in rows if r.detected and r.detection_delay_s is not None]
     if not d:
         return {"n": 0, "median": None, "p90": None, "max": None, "mean": None}
     a = np.asarray(d, float)
@@ -269,7 +271,7 @@ def campaign_summary(
         fr = [r for r in faulty if r.family == fam.label]
         chance = None
         if rate is not None and fr:
-            windows = [max(0.0, (r.flown_s or 0.0) - (r.onset or 0.0)) for r in fr]
+            windows = [max(0.0, (r.flown_s or 0.0) - (r.onset_s or 0.0)) for r in fr]
             chance = float(np.mean([1.0 - math.exp(-rate * w / 3600.0) for w in windows]))
         entry = {
             "family": fam.label,
@@ -280,7 +282,7 @@ def campaign_summary(
             "bins": [],
         }
         d_entry = {"family": fam.label, **_delays(fr), "bins": []}
-        x, y = ecdf([r.detection_delay for r in fr if r.detected and r.detection_delay is not None])
+        x, y = ecdf([r.detection_delay_s for r in fr if r.detected and r.detection_delay_s is not None])
         d_entry["ecdf"] = {
             "delay": x,
             "fraction_of_detected": y,
@@ -310,6 +312,7 @@ def campaign_summary(
         roc.append(r_entry)
 
     out: dict[str, Any] = {
+        "schema_version": SUMMARY_SCHEMA_VERSION,
         "campaign": camp["name"],
         "fingerprint": record.get("fingerprint"),
         "root_seed": camp["root_seed"],

@@ -29,7 +29,7 @@ from typing import Any
 
 from testbed.config.campaign import Campaign, run_id
 from testbed.errors import CampaignError
-from testbed.run.cache import read_json, write_json_atomic
+from testbed.run.cache import current_umask, read_json, write_json_atomic
 from testbed.run.calibration import Calibration
 
 from .rows import Row, RunOutcome
@@ -132,6 +132,7 @@ class CampaignFolder:
         """Write one run's file atomically (temporary name, then rename)."""
         rid = outcome.row.run_id
         fd, tmp = tempfile.mkstemp(dir=self.runs, prefix=f".{rid}.", suffix=".tmp")
+        os.fchmod(fd, 0o666 & ~current_umask())  # mkstemp makes it private: use the user's umask
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as f:
                 json.dump({"row": outcome.row.to_json(), "timing": outcome.timing}, f, sort_keys=True)
@@ -163,24 +164,14 @@ class CampaignFolder:
     def merge(self, ids: Iterable[str]) -> Path:
         """Write ``rows.parquet`` and ``timings.csv`` from the stored runs of ``ids``."""
         import pandas as pd
-        import pyarrow as pa
-        import pyarrow.parquet as pq
+
+        from testbed.tables import write_parquet
+
+        from .rows import rows_table
 
         outcomes = self.outcomes(ids)
-        columns = list(Row.__dataclass_fields__)
-        table = (
-            pa.Table.from_pylist([o.row.to_record() for o in outcomes])
-            if outcomes
-            else pa.table({c: pa.array([], pa.null()) for c in columns})
-        )
         target = self.path / ROWS_FILE
-        tmp = self.path / f".{ROWS_FILE}.{os.getpid()}.tmp"
-        try:
-            pq.write_table(table.select(columns), tmp)
-            os.replace(tmp, target)
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
+        write_parquet(rows_table([o.row for o in outcomes]), target)
         keys = sorted({k for o in outcomes for k in o.timing})
         tdf = pd.DataFrame(
             [{"run_id": o.row.run_id, **o.timing} for o in outcomes], columns=["run_id", *keys]

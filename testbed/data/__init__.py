@@ -29,6 +29,7 @@ __all__ = [
     "campaign_path",
     "scenario_dir",
     "scenario_path",
+    "schema_path",
     "shipped_campaigns",
     "shipped_scenarios",
 ]
@@ -84,3 +85,8 @@ def campaign_path(value: str | Path) -> Path:
     from testbed.errors import CampaignError
 
     return _lookup(value, campaign_dir(), shipped_campaigns(), "campaign", CampaignError)
+
+
+def schema_path(name: str) -> Path:
+    """The JSON Schema of an output file: ``run-summary`` or ``campaign-summary``."""
+    return package_dir("testbed", "schemas") / f"{name}.schema.json"

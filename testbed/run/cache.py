@@ -51,6 +51,13 @@ def code_version() -> str:
     return h.hexdigest()[:16]
 
 
+def current_umask() -> int:
+    """The process's file-mode creation mask (``mkstemp``/``mkdtemp`` ignore it: 0600/0700)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def cache_dir(results: Path) -> Path:
     return results / ".calibration"
 
@@ -66,6 +73,7 @@ def write_json_atomic(path: Path, data: Any) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~current_umask())
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             json.dump(data, f, indent=1, sort_keys=True)
             f.write("\n")

@@ -65,7 +65,7 @@ def plot_run(result_dir: Path, path: Path | None = None) -> Path:
     )
     for k, (ax, name) in enumerate(zip(axes[:, 0], names, strict=True)):
         info = by_id[name]
-        r = df[f"r:{name}"].to_numpy()
+        r = df[name].to_numpy()
         lo, hi = info["band"]
         ax.plot(t, r, lw=0.9 if k else 1.1, color="tab:blue", label="residual")
         if lo is not None and hi is not None:
@@ -94,7 +94,7 @@ def plot_run(result_dir: Path, path: Path | None = None) -> Path:
             ax.legend(fontsize=7, loc="upper left", ncol=3)
     axes[-1, 0].set_xlabel("time [s]")
     faults = (
-        "; ".join(f"{f['kind']} on {f['target']} at {f['onset']:g} s" for f in summary["faults"])
+        "; ".join(f"{f['kind']} on {f['target']} at {f['onset_s']:g} s" for f in summary["faults"])
         or "fault-free"
     )
     det = summary.get("detection_time_s")

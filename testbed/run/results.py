@@ -3,10 +3,13 @@
 Files:
 
 * ``summary.json``: scenario, seeds, faults, detection, false alarms, isolation, one entry
-  per residual (threshold, band, alarms, structural sensitivity). Deterministic: the same
-  seed gives the same file (wall-clock timings go to ``timings.json``).
-* ``timeseries.parquet``: sensors and inputs, each residual ``r:<id>`` and its alarm
-  ``alarm:<id>``, the fault ground truth; indexed by time [s].
+  per residual (threshold, band, alarms, structural sensitivity, unit). Deterministic: the
+  same seed gives the same file (wall-clock timings go to ``timings.json``). It carries
+  ``schema_version``; its JSON Schema ships as ``testbed/schemas/run-summary.schema.json``.
+* ``timeseries.parquet``: ``time_s``, sensors and inputs, each residual ``<id>`` and its
+  alarm ``alarm_<id>`` (bool), the fault ground truth ``f<i>_active`` (bool) and
+  ``f<i>_value``; every column carries its unit in the Arrow field metadata
+  (:mod:`testbed.tables`).
 * ``residuals.png``: the Fig. 3-style plot (:mod:`testbed.run.plotting`).
 
 The folder is written under a temporary name in the same parent and renamed when complete.
@@ -25,9 +28,12 @@ from typing import Any
 
 import numpy as np
 
+from .cache import current_umask
 from .pipeline import RunResult
 
 SUMMARY = "summary.json"
+#: Version of the ``summary.json`` layout (``testbed/schemas/run-summary.schema.json``).
+SUMMARY_SCHEMA_VERSION = 2
 TIMESERIES = "timeseries.parquet"
 PLOT = "residuals.png"
 
@@ -40,11 +46,24 @@ def _r(x: float | None, nd: int = 6) -> float | None:
     return round(float(x), nd)
 
 
+def _fault_entry(f: dict[str, Any], result: RunResult) -> dict[str, Any]:
+    """An injected fault of ``summary.json``: times with ``_s``, the magnitude's unit."""
+    from testbed.truth.log import fault_unit
+
+    spec = result.scenario.faults[int(f["id"][1:])]
+    out = {k: v for k, v in f.items() if k not in ("onset", "end")}
+    out["onset_s"] = f["onset"]
+    out["end_s"] = f["end"]
+    out["magnitude_unit"] = fault_unit(spec)
+    return out
+
+
 def summary(result: RunResult) -> dict[str, Any]:
     """The content of ``summary.json``."""
     sc = result.scenario
     cal = result.calibration
     out: dict[str, Any] = {
+        "schema_version": SUMMARY_SCHEMA_VERSION,
         "scenario": sc.name,
         "description": sc.description,
         "source": str(sc.source) if sc.source else None,
@@ -57,7 +76,7 @@ def summary(result: RunResult) -> dict[str, Any]:
         "status": "diverged" if result.diverged else "ok",
         "duration_s": sc.truth.duration,
         "onset_s": sc.onset,
-        "faults": result.injected(),
+        "faults": [_fault_entry(f, result) for f in result.injected()],
     }
     if result.diverged:
         log = result.log
@@ -88,6 +107,7 @@ def summary(result: RunResult) -> dict[str, Any]:
     }
     injected_eqs = {e for f in out["faults"] for e in f["equations"]}
     sens = result.fdi.sensitivity
+    units = residual_units(result)
     residuals = []
     for d in det.residuals:
         c = cal.residuals[d.name]
@@ -95,6 +115,7 @@ def summary(result: RunResult) -> dict[str, Any]:
         residuals.append(
             {
                 "id": d.name,
+                "unit": units[d.name],
                 "threshold": _r(c.threshold * c.std if math.isfinite(c.threshold) else None, 9),
                 "threshold_normalised": _r(c.threshold, 4),
                 "band": [_r(lo, 9), _r(hi, 9)],
@@ -147,8 +168,18 @@ def summary(result: RunResult) -> dict[str, Any]:
     return out
 
 
+def residual_units(result: RunResult) -> dict[str, str]:
+    """Residual id -> the unit of its residual equation (``?`` when the model cannot tell)."""
+    sym = result.fdi.model.symbolic
+    out = {}
+    for name, g in zip(result.fdi.names, result.fdi.generators, strict=True):
+        unit = sym.equation_unit(g.residual) if sym is not None and g.residual in sym.equations else ""
+        out[name] = unit or "?"
+    return out
+
+
 def timeseries(result: RunResult) -> Any:
-    """The run's time series as a DataFrame indexed by time [s]."""
+    """The run's time series as a DataFrame indexed by ``time_s`` (see :func:`timeseries_fields`)."""
     import pandas as pd
 
     log = result.log
@@ -159,11 +190,27 @@ def timeseries(result: RunResult) -> Any:
             cols[name] = np.asarray(arr)
     n = len(log.time)
     for name, r in result.residuals.items():
-        cols[f"r:{name}"] = r[:n]
+        if name in cols:
+            raise ValueError(f"residual '{name}' has the name of a logged signal")
+        cols[name] = r[:n]
     for name, a in result.alarms.items():
-        cols[f"alarm:{name}"] = a[:n].astype(np.uint8)
+        cols[f"alarm_{name}"] = np.asarray(a[:n], dtype=bool)
     cols.update(log.fault_columns())
-    return pd.DataFrame(cols, index=pd.Index(log.time, name="t"))
+    return pd.DataFrame(cols, index=pd.Index(log.time, name="time_s"))
+
+
+def timeseries_fields(result: RunResult) -> dict[str, tuple[str, str]]:
+    """Column -> (unit, description) of ``timeseries.parquet``."""
+    assert result.log is not None
+    out = result.log.fields()
+    units = residual_units(result)
+    gens = dict(zip(result.fdi.names, result.fdi.generators, strict=True))
+    for name in result.residuals:
+        g = gens.get(name)
+        what = f"residual of equation {g.residual} over {{{', '.join(g.mso)}}}" if g else "residual"
+        out[name] = (units.get(name, "?"), what)
+        out[f"alarm_{name}"] = ("-", f"alarm of {name} after the temporal filter")
+    return out
 
 
 def human_summary(s: dict[str, Any]) -> str:
@@ -171,7 +218,7 @@ def human_summary(s: dict[str, Any]) -> str:
     lines = [f"scenario {s['scenario']} (seed {s['seed']}): {s['status']}"]
     for f in s["faults"]:
         lines.append(
-            f"  fault {f['id']}: {f['kind']} on {f['target']} at {f['onset']:g} s "
+            f"  fault {f['id']}: {f['kind']} on {f['target']} at {f['onset_s']:g} s "
             f"(magnitude {f['magnitude']}), violates {', '.join(f['equations'])}"
         )
     if not s["faults"]:
@@ -226,6 +273,7 @@ def write_results(result: RunResult, results: Path, *, plot: bool = True, run: s
         k += 1
         final = parent / f"{rid}-{k}"
     tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{final.name}.", suffix=".tmp"))
+    os.chmod(tmp, 0o777 & ~current_umask())  # mkdtemp makes it private (0700): use the user's umask
     try:
         s = summary(result)
         (tmp / SUMMARY).write_text(json.dumps(s, indent=1) + "\n", encoding="utf-8")
@@ -233,7 +281,9 @@ def write_results(result: RunResult, results: Path, *, plot: bool = True, run: s
             json.dumps({k: round(v, 3) for k, v in result.timings.items()}, indent=1) + "\n", encoding="utf-8"
         )
         if result.log is not None and not result.diverged:
-            timeseries(result).to_parquet(tmp / TIMESERIES)
+            from testbed.tables import frame_table, write_parquet
+
+            write_parquet(frame_table(timeseries(result), timeseries_fields(result)), tmp / TIMESERIES)
             if plot:
                 from .plotting import plot_run
 

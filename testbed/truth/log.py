@@ -143,11 +143,24 @@ class FlightLog:
         return [n for g in self.groups.values() for n in g]
 
     def fault_columns(self) -> dict[str, np.ndarray]:
-        """``fault<i>:<kind>:<target>:active`` and ``...:value`` columns."""
+        """``f<i>_active`` (bool) and ``f<i>_value`` (current magnitude) per injected fault."""
         out: dict[str, np.ndarray] = {}
         for i, f in enumerate(self.faults):
-            out[f"fault{i}:{f.spec.label}:active"] = f.active
-            out[f"fault{i}:{f.spec.label}:value"] = f.value
+            out[f"f{i}_active"] = np.asarray(f.active, dtype=bool)
+            out[f"f{i}_value"] = f.value
+        return out
+
+    def fields(self) -> dict[str, tuple[str, str]]:
+        """Column -> (unit, description) of every column :meth:`to_pandas` can write."""
+        from .channels import COMMAND_CHANNELS, INPUT_CHANNELS, SENSOR_CHANNELS, TRUTH_CHANNELS
+
+        out = {"time_s": ("s", "log clock")}
+        for table in (TRUTH_CHANNELS, SENSOR_CHANNELS, INPUT_CHANNELS, COMMAND_CHANNELS):
+            out.update({name: (unit, text) for name, (unit, text) in table.items()})
+        for i, f in enumerate(self.faults):
+            what = f"fault f{i}: {f.spec.kind} on {f.spec.target}"
+            out[f"f{i}_active"] = ("-", f"{what}, present")
+            out[f"f{i}_value"] = (fault_unit(f.spec), f"{what}, current magnitude (0 when absent)")
         return out
 
     @property
@@ -166,7 +179,7 @@ class FlightLog:
     def to_pandas(
         self, groups: Sequence[str] = ("truth", "sensors", "inputs", "commands", "faults")
     ) -> pd.DataFrame:
-        """One DataFrame indexed by time [s]; column ``attrs['units']`` gives units."""
+        """One DataFrame indexed by ``time_s``; ``attrs['units']`` gives units (:meth:`fields`)."""
         import pandas as pd
 
         cols: dict[str, np.ndarray] = {}
@@ -178,7 +191,7 @@ class FlightLog:
             for name, arr in self.groups[g].items():
                 cols[name] = arr
                 units[name] = unit_of(name)
-        df = pd.DataFrame(cols, index=pd.Index(self.time, name="t"))
+        df = pd.DataFrame(cols, index=pd.Index(self.time, name="time_s"))
         df.attrs["units"] = units
         df.attrs["seed"] = self.seed
         if self.divergence is not None:
@@ -204,3 +217,25 @@ class FlightLog:
         ]
         lines.append(f"  {self.divergence}" if self.divergence else "  no divergence")
         return "\n".join(lines)
+
+
+#: Fault-kind unit words that mean a ratio (written as the dimensionless unit "1").
+_RATIO_UNITS = frozenset({"-", "relative", "relative increase", "loss fraction"})
+
+
+def fault_unit(spec: FaultSpec) -> str:
+    """The unit of a fault's magnitude: the kind's unit, with a sensor channel's own unit for
+    ``channel unit`` (``sensor_bias`` on ``n_m`` is in rev/s), ``1`` for a ratio."""
+    from .faults import FAULT_KINDS
+
+    unit = FAULT_KINDS[spec.kind].unit
+    if unit in _RATIO_UNITS:
+        return "1"
+    if unit.startswith("channel unit"):
+        try:
+            channel = unit_of(spec.target)
+        except KeyError:  # a whole sensor: its channels differ
+            return unit
+        rest = unit[len("channel unit") :].strip()
+        return {"per s": f"{channel}/s", "(1 sigma)": channel}.get(rest, channel)
+    return unit

@@ -57,7 +57,7 @@ def test_shipped_campaign_at_reduced_count(reference: CampaignResult) -> None:
     for r in rows:  # the stored critical multipliers reproduce the verdicts at multiplier 1
         assert (r.critical_pre > 1.0) == (r.false_alarms > 0)
         if r.detected:
-            assert r.critical_post > 1.0 and r.detection_delay >= 0
+            assert r.critical_post > 1.0 and r.detection_delay_s >= 0
     (roc,) = s["roc"]
     assert roc["operating_point"]["fpr"] == pytest.approx(
         sum(r.critical_pre > 1 for r in rows if not r.faulty) / 3

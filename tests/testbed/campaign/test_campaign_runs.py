@@ -55,7 +55,7 @@ def test_a_scored_run(campaign, calibration: Calibration) -> None:
     # multiplier 1 reproduces the pipeline's false-alarm and detection verdicts
     assert (r.critical_pre > 1.0) == (r.false_alarms > 0)
     if r.detected:
-        assert r.critical_post > 1.0 and r.detection_time >= 25.0
+        assert r.critical_post > 1.0 and r.detection_time_s >= 25.0
     assert set(r.critical_pre_residuals) == set(r.critical_post_residuals) == set(calibration.residuals)
     assert r.critical_pre == max(r.critical_pre_residuals.values())
     assert {"flight", "scoring", "total"} <= set(out.timing)

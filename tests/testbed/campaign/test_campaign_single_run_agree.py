@@ -62,7 +62,7 @@ def test_campaign_unit_equals_the_single_run_pipeline_on_the_same_flights(tmp_pa
         single.log = fly(scenario, draw.flight_seed)
         score_flight(single, cal)
         assert single.detection is not None and single.isolation is not None
-        assert single.detection.detection_time == row.detection_time, row.run_id
+        assert single.detection.detection_time == row.detection_time_s, row.run_id
         assert single.detection.false_alarms == row.false_alarms, row.run_id
         assert single.isolation.candidates == row.candidates, row.run_id
         assert single.isolation.rule == row.isolation_rule, row.run_id

@@ -57,7 +57,7 @@ def test_merged_parquet_round_trips_rows(tmp_path: Path, campaign) -> None:
     with CampaignFolder(tmp_path / "c") as f:
         f.bind(campaign, "fp", "code")
         written = [
-            outcome(campaign, "faulty", 0, detected=True, detection_delay=1.25, candidates=("propeller",)),
+            outcome(campaign, "faulty", 0, detected=True, detection_delay_s=1.25, candidates=("propeller",)),
             outcome(campaign, "faulty", 1, detected=False, false_alarms=3),
             RunOutcome(failed_row(campaign, "faulty", 2, "diverged", "flight stall at 31 s"), {}),
             outcome(campaign, "fault_free", 0, false_alarms=0, critical_pre=0.75),

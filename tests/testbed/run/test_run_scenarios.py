@@ -78,7 +78,7 @@ def test_the_papers_experiment(runs: dict[str, tuple[Path, dict]]) -> None:
         assert key in s
     assert {"candidates", "time_s"} <= set(s["isolation"])
     assert {"id", "threshold", "first_alarm_s", "sensitive_to"} <= set(s["residuals"][0])
-    assert {"id", "kind", "target", "onset"} <= set(s["faults"][0])
+    assert {"id", "kind", "target", "onset_s", "magnitude_unit"} <= set(s["faults"][0])
 
 
 @pytest.mark.parametrize("name", sorted(FAULTY))
@@ -121,6 +121,44 @@ def test_same_seed_same_summary_and_cached_calibration(
     assert not (latest / "residuals.png").exists()
     other = run_scenario(load_scenario(SCENARIOS / "prop_blade.yaml"), seed=8, results=results_root)
     assert summary(other)["seeds"] != json.loads((folder / "summary.json").read_text())["seeds"]
+
+
+def test_outputs_carry_units_and_validate_against_the_shipped_schema(
+    runs: dict[str, tuple[Path, dict]], tmp_path: Path
+) -> None:
+    import jsonschema
+    import pyarrow.parquet as pq
+
+    from testbed.data import schema_path
+
+    schema = json.loads(schema_path("run-summary").read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    for name, (folder, s) in runs.items():
+        jsonschema.validate(s, schema)
+        table = pq.read_table(folder / "timeseries.parquet")
+        units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in table.schema}
+        assert all(units.values()), [c for c, u in units.items() if not u]
+        assert not [c for c in table.column_names if ":" in c], name
+        assert units["time_s"] == "s" and units["n_m"] == "rev/s" and units["Pt_m"] == "Pa"
+        for r in s["residuals"]:  # every shipped residual has its equation's unit
+            assert units[r["id"]] == r["unit"] != "?", r["id"]
+            assert str(table.schema.field(f"alarm_{r['id']}").type) == "bool"
+        for f in s["faults"]:
+            assert str(table.schema.field(f"{f['id']}_active").type) == "bool"
+            assert units[f"{f['id']}_value"] == f["magnitude_unit"]
+    units = {r["id"]: r["unit"] for r in runs["prop_blade"][1]["residuals"]}
+    assert units["r_s22_18"] == "rev/s"  # the propeller speed residual (s22: n_m = n_p)
+    bad = dict(runs["prop_blade"][1], schema_version=1)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(bad, schema)
+    mode = (runs["prop_blade"][0]).stat().st_mode & 0o777
+    assert mode == 0o777 & ~_umask(), oct(mode)  # the user's umask, not mkdtemp's 0700
+
+
+def _umask() -> int:
+    from testbed.run.cache import current_umask
+
+    return current_umask()
 
 
 def test_plot_command_redraws(runs: dict[str, tuple[Path, dict]], tmp_path: Path) -> None:

@@ -83,4 +83,5 @@ def test_fault_ground_truth_intermittent() -> None:
     assert np.array_equal(tr.active, p.active(log.time, 5.0))
     assert set(np.unique(tr.value)) == {0.0, 1.0}
     cols = log.fault_columns()
-    assert set(cols) == {"fault0:motor_resistance:motor:active", "fault0:motor_resistance:motor:value"}
+    assert set(cols) == {"f0_active", "f0_value"} and cols["f0_active"].dtype == bool
+    assert log.fields()["f0_value"][0] == "1"  # a relative increase

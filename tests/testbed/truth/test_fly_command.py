@@ -35,7 +35,7 @@ def test_fly_writes_plot_and_log(tmp_path, capsys) -> None:
     assert "tracking after settling" in out and "seed 9" in out
     assert (tmp_path / "p.png").stat().st_size > 10_000
     df = pd.read_parquet(tmp_path / "out" / "flight.parquet")
-    assert len(df) == 2001 and "a_m_x" in df and "fault0:propeller_damage:propeller:active" in df
+    assert len(df) == 2001 and "a_m_x" in df and "f0_active" in df
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["seed"] == 9 and summary["divergence"] is None
 

@@ -61,7 +61,7 @@ def test_units_are_si(healthy_segment: FlightLog) -> None:
 
 def test_to_pandas(healthy_segment: FlightLog) -> None:
     df = healthy_segment.to_pandas()
-    assert df.index.name == "t" and len(df) == len(healthy_segment.time)
+    assert df.index.name == "time_s" and len(df) == len(healthy_segment.time)
     assert {"V_a", "a_m_x", "delta_t_inp", "V_a_cmd"} <= set(df.columns)
     assert df.attrs["units"]["V_a"] == "m/s" and df.attrs["seed"] == 5
     only = healthy_segment.to_pandas(groups=("sensors",))
