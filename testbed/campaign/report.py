@@ -4,8 +4,11 @@
   the calibrated operating point (multiplier 1) and the AUC in the legend;
 * ``delay_ecdf.png``: share of the faulty runs detected within a delay, per magnitude bin;
 * ``detection_vs_magnitude.png``: detection probability per magnitude bin, Wilson bars;
-* ``confusion.png``: injected component against diagnosed components;
-* ``report.md``: the tables behind the plots.
+* ``confusion.png``: injected component against diagnosed components (runs per cell on one
+  colour scale, with a colour bar);
+* ``report.md``: the tables behind the plots;
+* ``report.html``: the same report as one self-contained page (plots embedded, a contents
+  list of anchored sections, tables sortable by a click on a column header).
 
 ``testbed report CAMPAIGN_DIR`` rebuilds all of it from the stored rows.
 """
@@ -23,6 +26,7 @@ from .rows import Row
 
 PLOTS = ("roc.png", "delay_ecdf.png", "detection_vs_magnitude.png", "confusion.png")
 REPORT = "report.md"
+HTML_REPORT = "report.html"
 
 
 def _save(fig: Any, path: Path) -> Path:
@@ -59,8 +63,8 @@ def plot_roc(summary: dict[str, Any], path: Path) -> Path:
         ax.plot([0, 1], [0, 1], ls=":", color="0.6", lw=0.8)
         ax.set_xlim(-0.02, 1.02)
         ax.set_ylim(-0.02, 1.02)
-        ax.set_xlabel(f"false-alarm probability per run ({r['negatives_from']})")
-        ax.set_ylabel("detection probability")
+        ax.set_xlabel(f"false-alarm probability per run ({r['negatives_from']}) [-]")
+        ax.set_ylabel("detection probability [-]")
         ax.set_title(f"{r['family']}: threshold multiplier sweep", fontsize=9)
         ax.grid(True, lw=0.3)
         ax.legend(fontsize=7, loc="lower right")
@@ -97,7 +101,7 @@ def plot_delay_ecdf(
                 label=f"{label} ({len(x)}/{len(sel)} detected)",
             )
         ax.set_xlabel("detection delay [s]")
-        ax.set_ylabel("share of faulty runs detected within the delay")
+        ax.set_ylabel("share of faulty runs detected within the delay [-]")
         ax.set_ylim(-0.02, 1.02)
         ax.set_title(
             f"{d['family']}: median {_f(d['median'], '.2f')} s, p90 {_f(d['p90'], '.2f')} s, max {_f(d['max'], '.2f')} s",
@@ -137,26 +141,48 @@ def plot_detection(summary: dict[str, Any], path: Path) -> Path:
                 d["chance"], ls="--", color="tab:gray", lw=1.0, label="chance: a false alarm after the onset"
             )
         ax.set_ylim(-0.03, 1.05)
-        ax.set_xlabel(f"fault magnitude ({d['kind']})")
-        ax.set_ylabel("detection probability")
+        ax.set_xlabel(_magnitude_label(d["kind"], d["target"]))
+        ax.set_ylabel("detection probability [-]")
         ax.set_title(f"{d['family']}: {d['k']}/{d['n']} detected", fontsize=9)
         ax.grid(True, lw=0.3)
         ax.legend(fontsize=7, loc="lower right")
     return _save(fig, path)
 
 
+def _magnitude_label(kind: str, target: str) -> str:
+    """``propeller_damage magnitude [1]: C_T and C_P scaled by (1 - magnitude)``."""
+    from testbed.truth.faults import FAULT_KINDS
+
+    from .rows import magnitude_unit
+
+    cls = FAULT_KINDS.get(kind)
+    what = f": {cls.description}" if cls is not None and getattr(cls, "description", "") else ""
+    return f"{kind} magnitude [{magnitude_unit(kind, target) or '?'}]{what}"
+
+
 def plot_confusion(summary: dict[str, Any], path: Path) -> Path:
+    """Runs per (injected, diagnosed) cell on one colour scale for the whole matrix, with a
+    colour bar; square cells, so the figure grows with the matrix in both directions."""
     import matplotlib.pyplot as plt
     import numpy as np
 
     iso = summary["isolation"]
     m = np.asarray(iso["matrix"], float) if iso["matrix"] else np.zeros((1, 1))
     runs = np.asarray(iso["runs"] or [1], float)
-    share = m / np.maximum(runs[:, None], 1)
-    fig, ax = plt.subplots(figsize=(max(5.0, 0.75 * m.shape[1] + 3.0), max(2.6, 0.6 * m.shape[0] + 2.0)))
-    ax.imshow(share, cmap="Blues", vmin=0, vmax=1, aspect="auto")
-    for i in range(m.shape[0]):
-        for j in range(m.shape[1]):
+    rows, cols = m.shape
+    cell = 0.42  # inches
+    fig, ax = plt.subplots(figsize=(min(16.0, 3.8 + cell * cols), min(12.0, 2.6 + cell * rows)))
+    vmax = max(1.0, float(m.max()))
+    image = ax.imshow(m, cmap="Blues", vmin=0, vmax=vmax, aspect="equal")
+    from matplotlib.ticker import MaxNLocator
+    from mpl_toolkits.axes_grid1 import make_axes_locatable
+
+    cax = make_axes_locatable(ax).append_axes("right", size=0.15, pad=0.1)
+    bar = fig.colorbar(image, cax=cax, ticks=MaxNLocator(integer=True))
+    bar.set_label("runs [-]", fontsize=8)
+    bar.ax.tick_params(labelsize=7)
+    for i in range(rows):
+        for j in range(cols):
             if m[i, j]:
                 ax.text(
                     j,
@@ -164,15 +190,15 @@ def plot_confusion(summary: dict[str, Any], path: Path) -> Path:
                     f"{int(m[i, j])}",
                     ha="center",
                     va="center",
-                    fontsize=8,
-                    color="white" if share[i, j] > 0.6 else "black",
+                    fontsize=7,
+                    color="white" if m[i, j] > 0.6 * vmax else "black",
                 )
     ax.set_xticks(range(len(iso["diagnosed"])), iso["diagnosed"], rotation=40, ha="right", fontsize=7)
     ax.set_yticks(
         range(len(iso["injected"])), [f"{t} ({int(n)})" for t, n in zip(iso["injected"], runs)], fontsize=7
     )
-    ax.set_xlabel("diagnosed candidate component (a run counts in each of its candidates)")
-    ax.set_ylabel("injected (runs)")
+    ax.set_xlabel("diagnosed candidate component (a run counts in each of its candidates)", fontsize=8)
+    ax.set_ylabel("injected component (runs)", fontsize=8)
     acc = iso["accuracy"]
     ax.set_title(
         f"isolation: {acc['k']}/{acc['n']} detected faults isolated correctly" if acc["n"] else "isolation",
@@ -343,8 +369,118 @@ def write_report(folder: Path, summary: dict[str, Any], rows: Sequence[Row]) -> 
     plot_delay_ecdf(summary, rows, families, folder / PLOTS[1])
     plot_detection(summary, folder / PLOTS[2])
     plot_confusion(summary, folder / PLOTS[3])
-    path = folder / REPORT
-    tmp = folder / f".{REPORT}.{os.getpid()}.tmp"
-    tmp.write_text(markdown(summary), encoding="utf-8")
-    os.replace(tmp, path)
-    return path
+    text = markdown(summary)
+    for name, content in ((REPORT, text), (HTML_REPORT, html_report(text, folder))):
+        tmp = folder / f".{name}.{os.getpid()}.tmp"
+        tmp.write_text(content, encoding="utf-8")
+        os.replace(tmp, folder / name)
+    return folder / REPORT
+
+
+_SORT_SCRIPT = """
+document.querySelectorAll("table.sortable th").forEach(function (th, col) {
+  th.title = "sort";
+  th.addEventListener("click", function () {
+    var table = th.closest("table"), body = table.tBodies[0];
+    var index = Array.prototype.indexOf.call(th.parentNode.children, th);
+    var up = th.dataset.order !== "up";
+    th.parentNode.querySelectorAll("th").forEach(function (h) { delete h.dataset.order; });
+    th.dataset.order = up ? "up" : "down";
+    var key = function (row) {
+      var text = row.children[index] ? row.children[index].textContent.trim() : "";
+      var x = parseFloat(text);
+      return isNaN(x) ? text : x;
+    };
+    Array.from(body.rows).sort(function (a, b) {
+      var x = key(a), y = key(b);
+      var c = (typeof x === typeof y) ? (x < y ? -1 : x > y ? 1 : 0) : (typeof x === "number" ? -1 : 1);
+      return up ? c : -c;
+    }).forEach(function (row) { body.appendChild(row); });
+  });
+});
+"""
+_STYLE = """
+body { font-family: sans-serif; max-width: 72em; margin: 2em auto; padding: 0 1em; color: #222; }
+table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.9em; }
+th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }
+th { background: #eef; cursor: pointer; }
+th[data-order="up"]::after { content: " \\25B2"; } th[data-order="down"]::after { content: " \\25BC"; }
+img { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
+code { background: #f4f4f4; padding: 0 0.2em; }
+"""
+
+
+def _inline(text: str) -> str:
+    """Escape a line of the report's Markdown and render its ``code`` spans."""
+    import html
+    import re
+
+    return re.sub(r"`([^`]*)`", r"<code>\1</code>", html.escape(text))
+
+
+def _anchor(title: str, used: set[str]) -> str:
+    import re
+
+    base = re.sub(r"[^a-z0-9]+", "-", title.lower()).strip("-") or "section"
+    slug, k = base, 1
+    while slug in used:
+        k += 1
+        slug = f"{base}-{k}"
+    used.add(slug)
+    return slug
+
+
+def html_report(text: str, folder: Path) -> str:
+    """``report.html`` from the report's Markdown (headings, paragraphs, pipe tables, images
+    and list items: the constructs :func:`markdown` writes), with the plots of ``folder``
+    embedded as base64 PNG."""
+    import base64
+    import html
+
+    lines = text.splitlines()
+    body: list[str] = []
+    toc: list[tuple[str, str]] = []
+    used: set[str] = set()
+    title = "campaign report"
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        if line.startswith("## "):
+            name = line[3:].strip()
+            slug = _anchor(name, used)
+            toc.append((slug, name))
+            body.append(f'<h2 id="{slug}"><a href="#{slug}">{_inline(name)}</a></h2>')
+        elif line.startswith("# "):
+            title = line[2:].strip().replace("`", "")
+            body.append(f"<h1>{_inline(line[2:].strip())}</h1>")
+        elif line.startswith("|"):
+            block = []
+            while i < len(lines) and lines[i].startswith("|"):
+                block.append([c.strip() for c in lines[i].strip().strip("|").split("|")])
+                i += 1
+            head, rows = block[0], [r for r in block[1:] if not all(set(c) <= {"-"} for c in r)]
+            body.append('<table class="sortable"><thead><tr>')
+            body.append("".join(f"<th>{_inline(c)}</th>" for c in head) + "</tr></thead><tbody>")
+            body += ["<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r) + "</tr>" for r in rows]
+            body.append("</tbody></table>")
+            continue
+        elif line.startswith("!["):
+            alt, src = line[2:].split("](", 1)
+            png = folder / src.rstrip(")")
+            if png.is_file():
+                data = base64.b64encode(png.read_bytes()).decode("ascii")
+                body.append(f'<p><img alt="{html.escape(alt)}" src="data:image/png;base64,{data}"></p>')
+        elif line.startswith("- "):
+            body.append(f"<ul><li>{_inline(line[2:])}</li></ul>")
+        elif line.strip():
+            body.append(f"<p>{_inline(line)}</p>")
+        i += 1
+    contents = "".join(f'<li><a href="#{s}">{_inline(n)}</a></li>' for s, n in toc)
+    return (
+        '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+        f"<title>{html.escape(title)}</title>\n<style>{_STYLE}</style>\n</head>\n<body>\n"
+        + body[0]
+        + f"\n<nav><ul>{contents}</ul></nav>\n"
+        + "\n".join(body[1:])
+        + f"\n<script>{_SORT_SCRIPT}</script>\n</body>\n</html>\n"
+    )

@@ -96,6 +96,14 @@ class Row:
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> Row:
+        missing = [f.name for f in fields(cls) if f.name not in d]
+        if missing:
+            from testbed.errors import CampaignError
+
+            raise CampaignError(
+                f"stored run '{d.get('run_id', '?')}' lacks {', '.join(missing)}: it was written by another "
+                "version of the testbed; run the campaign again into a new folder"
+            )
         kw: dict[str, Any] = {}
         for f in fields(cls):
             v = d[f.name]

@@ -3,7 +3,8 @@
 The Sec. V-C propeller residual is drawn first and largest; below it the triggered
 residuals in order of their first alarm (or, in a silent run, those that came closest to
 their thresholds). Each panel shows the residual, its threshold band (calibrated mean +-
-J std), the settling window, the fault onset and the residual's first alarm.
+J std), the settling window, the fault onset and the residual's first alarm; each y axis
+carries the residual's unit (its residual equation's, from ``summary.json``).
 """
 
 from __future__ import annotations
@@ -88,6 +89,7 @@ def plot_run(result_dir: Path, path: Path | None = None) -> Path:
         highlight = summary.get("highlight") or {}
         title = f"{name}" + (f" ({highlight['label']})" if name == highlight.get("residual") else "")
         ax.set_title(f"{title}  -  sensitive to {sens or 'no fault'}", fontsize=8, loc="left")
+        ax.set_ylabel(f"[{info.get('unit', '?')}]", fontsize=7)
         ax.grid(True, lw=0.3)
         ax.tick_params(labelsize=7)
         if k == 0:

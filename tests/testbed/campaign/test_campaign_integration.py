@@ -6,11 +6,13 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
 import time
 from dataclasses import replace
+from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
@@ -37,6 +39,96 @@ def reduced():
 def reference(reduced, tmp_path_factory) -> CampaignResult:
     out = tmp_path_factory.mktemp("reference") / "prop_blade_mc"
     return run_campaign(reduced, out=out, executor=ExecutorConfig(workers=2), progress=False)
+
+
+class _Tags(HTMLParser):
+    """Checks that every opened element is closed in order (void elements excepted)."""
+
+    VOID = frozenset({"meta", "img", "br", "hr", "link", "input"})
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.stack: list[str] = []
+        self.count: dict[str, int] = {}
+        self.ids: list[str] = []
+        self.hrefs: list[str] = []
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        self.count[tag] = self.count.get(tag, 0) + 1
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.append(a["id"] or "")
+        if (a.get("href") or "").startswith("#"):
+            self.hrefs.append((a["href"] or "")[1:])
+        if a.get("src") is not None:
+            assert (a["src"] or "").startswith("data:image/png;base64,"), "plots are embedded"
+        if tag not in self.VOID:
+            self.stack.append(tag)
+
+    def handle_endtag(self, tag: str) -> None:
+        assert self.stack and self.stack[-1] == tag, (tag, self.stack[-5:])
+        self.stack.pop()
+
+
+def test_outputs_validate_and_carry_units(reference: CampaignResult, tmp_path: Path) -> None:
+    import jsonschema
+    import pyarrow.parquet as pq
+
+    from testbed.campaign.report import PLOTS
+    from testbed.data import schema_path
+
+    folder = reference.folder
+    schema = json.loads(schema_path("campaign-summary").read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    stored = json.loads((folder / "summary.json").read_text())
+    jsonschema.validate(stored, schema)
+    assert stored["schema_version"] == 1
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({**stored, "unknown_key": 1}, schema)
+
+    table = pq.read_table(folder / "rows.parquet")
+    units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in table.schema}
+    assert all(units.values()), [c for c, u in units.items() if not u]
+    times = [c for c in table.column_names if "time" in c or "delay" in c or c in ("onset_s", "flown_s")]
+    assert times and all(c.endswith("_s") and units[c] == "s" for c in times), times
+    types = {f.name: str(f.type) for f in table.schema}
+    assert types["detected"] == types["isolation_correct"] == "bool"
+    assert types["triggered"] == "list<element: string>"
+    assert types["critical_pre_residuals"].startswith("map<string, double")
+    rec = table.to_pylist()[0]
+    assert rec["magnitude_unit"] == "1" and isinstance(rec["triggered"], list)  # propeller loss fraction
+
+    page = (folder / "report.html").read_text()
+    tags = _Tags()
+    tags.feed(page)
+    tags.close()
+    assert tags.stack == [] and tags.count["img"] == len(PLOTS) and tags.count["table"] >= 5
+    assert set(tags.hrefs) <= set(tags.ids) and len(tags.hrefs) >= 5  # contents -> anchored sections
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        pytest.skip("no Chromium: `apt-get install chromium` for the screenshot check (docs/outputs.md)")
+    shot = tmp_path / "report.png"
+    subprocess.run(
+        [
+            chromium,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={tmp_path / 'profile'}",
+            "--window-size=1200,1600",
+            f"--screenshot={shot}",
+            (folder / "report.html").as_uri(),
+        ],
+        capture_output=True,
+        timeout=120,
+        check=True,
+    )
+    assert shot.stat().st_size > 20_000  # a rendered page, not a blank one
 
 
 def test_shipped_campaign_at_reduced_count(reference: CampaignResult) -> None:
