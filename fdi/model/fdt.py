@@ -17,7 +17,9 @@ def to_fdt(model: StructuralModel) -> Any:
     unknowns, knowns and faults. Equation order is preserved, so FDT row ``i`` is
     ``model.equations[i]``.
     """
-    import faultdiagnosistoolbox as fdt  # optional dependency (test extra)
+    from ..extras import require
+
+    fdt = require("faultdiagnosistoolbox", "fdt", "the export to the Fault Diagnosis Toolbox")
 
     rels: list[Any] = []
     for e in model.equations:

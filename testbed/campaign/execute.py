@@ -183,8 +183,10 @@ class DaskEngine:
     def __init__(
         self, *, scheduler: str | None = None, client: Any = None, workers: int | None = None
     ) -> None:
-        from distributed import Client, LocalCluster
+        from fdi.extras import require
 
+        distributed = require("distributed", "cluster", "a campaign on a Dask cluster (--scheduler)")
+        Client, LocalCluster = distributed.Client, distributed.LocalCluster
         self._cluster = None
         self._own_client = client is None
         if client is None:
