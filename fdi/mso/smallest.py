@@ -13,6 +13,11 @@ equation (detect a fault), avoid one (isolate from another fault), and optionall
 *valid residual generators*: the matching of ``S - r`` uses var_s edges only (realizable,
 Definition 2) and every differentiation equation is matched to its integrated variable
 (integral causality, Sec. III-A).
+
+Each solve is bounded by a number of branch-and-bound nodes, never by seconds, so the answer
+does not depend on the machine: a solve that reaches the bound raises
+:class:`~fdi.errors.SolverError` instead of reporting "no MSO" (on the UAV model every solve
+of the test suite closes at the root node).
 """
 
 from __future__ import annotations
@@ -24,8 +29,12 @@ import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, milp
 from scipy.sparse import coo_matrix, csr_matrix, vstack
 
+from ..errors import SolverError
 from ..model.structural import StructuralModel
 from .engine import PSOEngine
+
+#: Branch-and-bound nodes per ILP solve (HiGHS ``node_limit``).
+NODE_LIMIT = 20_000
 
 
 @dataclass(frozen=True)
@@ -48,8 +57,9 @@ class SmallestMSOSearch:
         equations are then never the residual equation.
     rows : iterable of int, optional
         Restrict the search to these equations.
-    time_limit : float
-        Seconds per ILP solve.
+    node_limit : int
+        Branch-and-bound nodes per ILP solve (deterministic); reaching it raises
+        :class:`~fdi.errors.SolverError`.
     exclude_dependent : bool
         Exclude MSOs containing a whole declared dependent set (their residual is identically
         zero); see ``dependent_sets`` in the native model format.
@@ -64,13 +74,13 @@ class SmallestMSOSearch:
         *,
         valid_only: bool = False,
         rows: Iterable[int] | None = None,
-        time_limit: float = 60.0,
+        node_limit: int = NODE_LIMIT,
         exclude_dependent: bool = True,
         row_costs: Mapping[int, float] | None = None,
     ) -> None:
         self.model = model
         self.valid_only = valid_only
-        self.time_limit = time_limit
+        self.node_limit = node_limit
         allowed_rows = set(range(model.n_equations) if rows is None else rows)
         self.rows = sorted(allowed_rows)
         vi = model.var_index
@@ -323,10 +333,15 @@ class SmallestMSOSearch:
             constraints=LinearConstraint(a, lo, hi),
             integrality=np.ones(a.shape[1]),
             bounds=Bounds(lb, ub),
-            options={"time_limit": self.time_limit, "disp": False},
+            options={"node_limit": self.node_limit, "disp": False},
         )
-        if res.status != 0 or res.x is None:
+        if res.status == 2:  # infeasible: proven, no such MSO
             return None
+        if res.status != 0 or res.x is None:  # a limit: neither a solution nor a proof that none exists
+            raise SolverError(
+                f"the smallest-MSO ILP stopped without an answer within {self.node_limit} branch-and-bound "
+                f"nodes ({res.message}); raise node_limit"
+            )
         x = np.round(res.x).astype(int)
         eqs = frozenset(self.rows[k] for k in range(self.nr) if x[oy + k])
         resid = next(self.rows[k] for k in range(self.nr) if x[ou + k])

@@ -11,14 +11,13 @@ constraints", IEEE Trans. SMC-A 42(5), 2012 (integral causality).
 
 from __future__ import annotations
 
-import time
 from collections.abc import Iterable, Sequence
 from typing import Any
 
 from ..diagnosability import overdetermined_rows
-from ..errors import AnalysisError
+from ..errors import AnalysisError, SolverError
 from ..model.structural import StructuralModel
-from ..mso.smallest import SmallestMSOSearch
+from ..mso.smallest import NODE_LIMIT, SmallestMSOSearch
 from .requirements import Basis, Requirement, SensorCandidate, add_sensors
 from .sets import minimal, minimal_true_sets
 
@@ -30,12 +29,17 @@ class PlacementOracle:
     ----------
     model : StructuralModel
     candidates : sequence of SensorCandidate
-    time_limit : float
-        Seconds per ILP solve of the realizable basis (a generous bound, not a budget).
+    node_limit : int
+        Branch-and-bound nodes per ILP solve of the realizable basis (deterministic; reaching
+        it is an error, never a silent "no valid generator").
     """
 
     def __init__(
-        self, model: StructuralModel, candidates: Sequence[SensorCandidate], *, time_limit: float = 120.0
+        self,
+        model: StructuralModel,
+        candidates: Sequence[SensorCandidate],
+        *,
+        node_limit: int = NODE_LIMIT,
     ) -> None:
         self.model = model
         self.candidates = tuple(candidates)
@@ -44,7 +48,7 @@ class PlacementOracle:
         n = model.n_equations
         self.sensor_row = {c.variable: n + k for k, c in enumerate(self.candidates)}
         self.base_rows = frozenset(range(n))
-        self.time_limit = time_limit
+        self.node_limit = node_limit
         self._memo: dict[tuple[Requirement, frozenset[str], str], bool] = {}
         self._search: SmallestMSOSearch | None = None
         #: valid MSOs found so far: (rows, sensors used); each serves many requirements
@@ -90,7 +94,7 @@ class PlacementOracle:
         if not self._structural(req, sensors, "int"):
             return False  # a valid generator is integrally causal
         if self._search is None:
-            self._search = SmallestMSOSearch(self.full, valid_only=True, time_limit=self.time_limit)
+            self._search = SmallestMSOSearch(self.full, valid_only=True, node_limit=self.node_limit)
         forbid = set(self.full.fault_equations.get(req.decoupled, ())) if req.decoupled else set()
         forbid |= {r for x, r in self.sensor_row.items() if x not in sensors}
         sol = self._solve(self._search, req, any_of=sorted(self.fault_rows(req.fault)), forbid=sorted(forbid))
@@ -101,16 +105,15 @@ class PlacementOracle:
         return True
 
     def _solve(self, search: SmallestMSOSearch, req: Requirement, **kw: Any) -> Any:
-        """One ILP solve; reaching the time limit is an error, never a silent "infeasible"."""
+        """One ILP solve; reaching the node limit is an error, never a silent "infeasible"."""
         self.ilp_solves += 1
-        t0 = time.perf_counter()
-        sol = search.solve(**kw)
-        if sol is None and time.perf_counter() - t0 >= 0.99 * self.time_limit:
+        try:
+            return search.solve(**kw)
+        except SolverError as exc:
             raise AnalysisError(
-                f"the valid-generator ILP for {req.label} reached its {self.time_limit:g} s limit; "
-                "raise PlacementOracle(time_limit=...) or give fewer candidates"
-            )
-        return sol
+                f"the valid-generator ILP for {req.label}: {exc} (PlacementOracle(node_limit=...)) "
+                "or give fewer candidates"
+            ) from None
 
     def _record(self, rows: frozenset[int]) -> frozenset[str]:
         inverse = {r: x for x, r in self.sensor_row.items()}
@@ -134,7 +137,7 @@ class PlacementOracle:
         weight = (self.full.n_equations + 1) / tie
         row_costs = {r: weight * (self.cost[x] + tie) + 1.0 for x, r in self.sensor_row.items()}
         search = SmallestMSOSearch(
-            self.full, valid_only=True, time_limit=self.time_limit, row_costs=row_costs
+            self.full, valid_only=True, node_limit=self.node_limit, row_costs=row_costs
         )
         forbid = sorted(self.fault_rows(req.decoupled)) if req.decoupled else []
         found: list[frozenset[str]] = []

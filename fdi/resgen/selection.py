@@ -125,12 +125,14 @@ def set_cover(
     target: np.ndarray,
     *,
     exact_limit: int = 4000,
-    time_limit: float = 30.0,
+    node_limit: int = 20_000,
     forced: Iterable[int] = (),
 ) -> list[int]:
     """Smallest set of rows of ``fsm`` keeping every detection and separation the rows allow.
 
-    ``forced`` rows are always chosen; the others are added to them.
+    ``forced`` rows are always chosen; the others are added to them. The ILP is bounded by
+    ``node_limit`` branch-and-bound nodes (deterministic, unlike a time limit): at the bound
+    its best cover so far is used, else the greedy cover.
     """
     n = fsm.shape[0]
     forced = sorted(set(forced))
@@ -146,7 +148,7 @@ def set_cover(
             constraints=LinearConstraint(a, lb=np.ones(len(reqs)), ub=np.inf),
             integrality=np.ones(n),
             bounds=Bounds(lb, 1),
-            options={"time_limit": time_limit, "disp": False},
+            options={"node_limit": node_limit, "disp": False},
         )
         if res.x is not None:
             return sorted(int(k) for k in np.nonzero(np.round(res.x))[0])

@@ -503,3 +503,14 @@ def test_lint_cli_reports_compliance(capsys) -> None:
     assert "10 var_s edge(s) are singular" in capsys.readouterr().out
     assert main(["lint", path, "--json"]) == 0
     assert json.loads(capsys.readouterr().out) == {"compliant": True, "proposition1": [], "proposition2": []}
+
+
+def test_the_ilp_bound_is_a_node_count_and_reaching_it_is_an_error(uav: StructuralModel) -> None:
+    """No wall-clock limit: the same answer on any machine, and a bound reached never reads
+    as 'no MSO' (every solve of this file closes at the root node: one node is enough)."""
+    from fdi.errors import SolverError
+
+    one = SmallestMSOSearch(uav, valid_only=True, node_limit=1).solve(residual=uav.eq_index["s22"])
+    assert one is not None and _names(uav, one.equations) == {"c97", "c98", "c99", "s20", "s21", "s22"}
+    with pytest.raises(SolverError, match="branch-and-bound"):
+        SmallestMSOSearch(uav, valid_only=True, node_limit=0).solve(residual=uav.eq_index["s22"])
