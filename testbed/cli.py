@@ -1,14 +1,18 @@
 """The ``testbed`` command line.
 
 Exit codes: 0 success, 1 a finding (lint violation, undetected fault, diverged run),
-2 bad input (printed as one clear message, never a traceback).
+2 bad input (printed as one clear message, never a traceback; a usage error prints the
+command's help on stderr), 130 interrupted. A closed pipe (``testbed scenarios | head -1``)
+ends the command quietly. ``--help`` shows every option's default.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
+from typing import NoReturn
 
 from fdi.errors import TestbedError
 
@@ -16,9 +20,38 @@ from . import __version__
 from .commands import load_commands
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """Shows ``(default: ...)`` after an option's help, unless the help already says it or the
+    default is empty (None, False, a suppressed value)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        default = action.default
+        if (
+            "default" in text
+            or default in (None, False, argparse.SUPPRESS)
+            or not action.option_strings
+            or isinstance(action, (argparse._HelpAction, argparse._VersionAction))
+        ):
+            return text
+        return f"{text} (default: %(default)s)"
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser that prints its help on stderr on a usage error (exit code 2)."""
+
+    def __init__(self, *args: object, **kwargs: object) -> None:
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)  # type: ignore[arg-type]
+
+    def error(self, message: str) -> NoReturn:
+        self.print_help(sys.stderr)
+        self.exit(2, f"\n{self.prog}: error: {message}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Build the argument parser with every registered subcommand."""
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="testbed", description="Structural fault diagnosis testbed for a fixed-wing electric UAV."
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
@@ -33,7 +66,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
-        parser.print_help()
+        parser.print_help(sys.stderr)
         return 2
     try:
         return int(args.func(args) or 0)
@@ -43,6 +76,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"testbed {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader went away (`| head`): stop quietly
+        _silence_stdout()
+        return 0
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so that the interpreter's final flush does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # no real file descriptor (a captured stream)
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

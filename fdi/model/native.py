@@ -62,7 +62,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from tqdm import tqdm
+from fdi.progress import progress_bar
 
 from ..errors import ExpressionError, ModelError, did_you_mean
 from ..yamlio import YamlDoc, check_mapping, expect_number, load_yaml, parse_yaml
@@ -309,7 +309,7 @@ def _model_name(doc: YamlDoc, data: dict) -> str:
 
 def _progress(progress: bool | None, total: int, desc: str) -> Any:
     """A bar on stderr while loading (None: only on a terminal, once a second has passed)."""
-    return tqdm(
+    return progress_bar(
         total=total,
         desc=desc[:60],
         unit=" eq",

@@ -12,10 +12,9 @@ import time
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import replace
 
-from tqdm import tqdm
-
 from ..errors import AnalysisError
 from ..model.structural import StructuralModel
+from ..progress import progress_bar
 from .oracle import PlacementOracle, requirement_family
 from .report import PlacementComparison, SensorGain, SensorPlacement, SetEvaluator
 from .requirements import BASES, Basis, Goal, Requirement, SensorCandidate, requirements, sensor_candidates
@@ -42,7 +41,7 @@ def sensor_gains(
     if oracle is None or oracle.model is not model or oracle.candidates != cands:
         oracle = PlacementOracle(model, cands)
     ev = SetEvaluator(oracle)
-    bar = tqdm(cands, desc="sensor gains", delay=2.0, disable=not progress, leave=False)
+    bar = progress_bar(cands, desc="sensor gains", delay=2.0, disable=not progress, leave=False)
     return tuple(ev.sensor_set(frozenset([c.variable])).per_sensor[0] for c in bar)
 
 
@@ -115,7 +114,7 @@ def sensor_placement(
     reqs = requirements(model, goal, faults=faults, pairs=pairs)
     solves0 = oracle.ilp_solves
     everything = frozenset(oracle.cost)
-    bar = tqdm(reqs, desc=f"placement ({basis})", delay=2.0, disable=not progress, leave=False)
+    bar = progress_bar(reqs, desc=f"placement ({basis})", delay=2.0, disable=not progress, leave=False)
     pending = tuple(r for r in bar if not oracle.holds(r, (), basis))
     unreachable = tuple(r for r in pending if not oracle.holds(r, everything, basis))
     active = [r for r in pending if r not in unreachable]
@@ -183,7 +182,7 @@ def _lazy_covers(
     """
     out: list[frozenset[str]] = []
     source = Covers(oracle.cost)
-    bar = tqdm(
+    bar = progress_bar(
         desc=f"placement ({basis}): families", unit=" family", delay=2.0, disable=not progress, leave=False
     )
     try:

@@ -20,12 +20,12 @@ from typing import Any
 
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, milp
-from tqdm import tqdm
 
 from ..diagnosability import Causality, Isolability, detectability, fault_signature_matrix, isolability
 from ..errors import AnalysisError
 from ..model.structural import StructuralModel
 from ..mso.smallest import SmallestMSOSearch
+from ..progress import progress_bar
 from .generator import ResidualGenerator, residual_generators
 
 _RANK = {"triangular": 0, "algebraic-loop": 1, "dae-not-semi-explicit": 2}
@@ -251,7 +251,7 @@ def select_residual_generators(
             (i, j) for i in range(len(faults)) for j in range(len(faults)) if i != j and target.isolable[i, j]
         ]
         failed: dict[tuple[int, int], str] = {}
-        bar = tqdm(desc="fault-driven search", unit=" ILP", delay=2.0, disable=not progress, leave=False)
+        bar = progress_bar(desc="fault-driven search", unit=" ILP", delay=2.0, disable=not progress, leave=False)
         for round_no in range(max_rounds):
             pending: list[tuple[str, ...]] = []
             pending_gens: dict[tuple[str, ...], list[ResidualGenerator]] = {}

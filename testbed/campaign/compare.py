@@ -95,6 +95,16 @@ def _rows(s: dict[str, Any]) -> dict[tuple[str, str], str]:
     return out
 
 
+def compare_rows(summaries: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The comparison as data: one ``{section, metric, values}`` per row of the table,
+    ``values`` holding each campaign's cell (None where it has none)."""
+    cells = [_rows(s) for s in summaries]
+    order: list[tuple[str, str]] = []
+    for c in cells:
+        order += [key for key in c if key not in order]
+    return [{"section": sec, "metric": m, "values": [c.get((sec, m)) for c in cells]} for sec, m in order]
+
+
 def compare_summaries(summaries: Sequence[dict[str, Any]], names: Sequence[str]) -> str:
     """A Markdown table, one column per campaign, one row per metric.
 

@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any
 
 from testbed.config.campaign import FaultFamily, family_from_dict
+from testbed.stamp import stamp_line
 
 from .rows import Row
 
@@ -226,6 +227,8 @@ def markdown(summary: dict[str, Any]) -> str:
         f"# Campaign `{summary['campaign']}`",
         "",
         f"Root seed {summary['root_seed']}, fingerprint `{summary['fingerprint']}`.",
+        "",
+        stamp_line([summary["root_seed"]]),
         "",
         f"Runs: {runs['stored']} stored of {runs['planned']['faulty'] + runs['planned']['fault_free']} planned; "
         f"scored {runs['scored']['faulty']} faulty and {runs['scored']['fault_free']} fault-free; "

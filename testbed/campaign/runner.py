@@ -85,9 +85,9 @@ class CampaignResult:
 
 
 def _bar(total: int, initial: int, desc: str, enabled: bool) -> Any:
-    from tqdm import tqdm
+    from fdi.progress import progress_bar
 
-    return tqdm(
+    return progress_bar(
         total=total,
         initial=initial,
         desc=desc,

@@ -15,11 +15,21 @@ from pathlib import Path
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("bank", help="select and screen a residual bank for a model, write a bank file")
+    p = sub.add_parser(
+        "bank",
+        help="select and screen a residual bank for a model, write a bank file",
+        description="Select the residual bank structurally (fault-driven ILP search for small MSOs with "
+        "valid generators, then an exact set cover) on the well-conditioned var_s, screen the generators on "
+        "a fault-free truth flight of --flight (rejecting those whose residual drifts, is not finite, or whose "
+        "loops keep failing), and write the bank file to --out. Exit 2 for a bad model.",
+    )
     p.add_argument("model", help="native model file (its binding file, if any, maps it onto the truth log)")
     p.add_argument("--out", required=True, type=Path, help="bank file to write (.json)")
     p.add_argument(
-        "--flight", type=Path, default=Path("scenarios/cruise_turns.yaml"), help="fault-free screening flight"
+        "--flight",
+        type=Path,
+        default=Path("cruise_turns"),
+        help="fault-free screening flight (scenario file or name)",
     )
     p.add_argument("--duration", type=float, default=120.0, help="seconds of the screening flight to use")
     p.add_argument("--seed", type=int, default=11, help="seed of the screening flight")
@@ -100,7 +110,9 @@ def run(args: argparse.Namespace) -> int:
     search_model = model if edges is None else well_conditioned(model, edges)
     screen = None
     if not args.no_screen:
-        t, sig = _screening_flight(args.flight, args.seed, args.duration, model, Path(args.model))
+        from fdi.resources import model_path
+
+        t, sig = _screening_flight(args.flight, args.seed, args.duration, model, model_path(args.model))
 
         def screen(gens):
             return [r.ok for r in screen_generators(search_model, gens, t, sig)]

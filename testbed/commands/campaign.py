@@ -21,7 +21,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "every run was scored, 1 when some diverged, raised or crashed, 2 for a bad campaign file, "
         "130 when interrupted.",
     )
-    p.add_argument("campaign", type=Path, help="campaign YAML file (scenarios/campaigns/*.yaml)")
+    p.add_argument(
+        "campaign", type=Path, help="campaign YAML file, or the name of a shipped campaign (prop_blade_mc)"
+    )
     p.add_argument(
         "--out", type=Path, default=None, metavar="DIR", help="campaign folder (default results/<name>/)"
     )
@@ -54,6 +56,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--fdi-units", type=int, default=None, metavar="N", help="FDI units (default: the file's)")
     p.add_argument("--no-report", action="store_true", help="do not draw the report (summary.json only)")
     p.add_argument("--quiet", action="store_true", help="no progress bar or progress lines")
+    p.add_argument(
+        "--json", action="store_true", help="print summary.json (and the folder) instead of the text"
+    )
     p.set_defaults(func=run)
 
 
@@ -98,6 +103,13 @@ def run(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print("testbed campaign: interrupted; run the same command again to resume", file=sys.stderr)
         return 130
+    s = result.summary["runs"]
+    code = 0 if s["diverged"] + s["error"] + s["crashed"] == 0 else 1
+    if args.json:
+        import json
+
+        print(json.dumps({"folder": str(result.folder), "summary": result.summary}, indent=1))
+        return code
     print(format_summary(result.summary))
     print(f"campaign folder: {result.folder}")
     if not args.no_report:

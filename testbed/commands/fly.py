@@ -16,7 +16,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="Fly the flight, sensors and faults sections of a scenario file closed loop in "
         "the JSBSim truth model; print tracking statistics, optionally plot (PNG) and save the log.",
     )
-    p.add_argument("scenario", type=Path, help="scenario YAML file")
+    p.add_argument("scenario", type=Path, help="scenario YAML file, or the name of a shipped scenario")
     p.add_argument(
         "--seed", type=int, default=None, help="random seed (default: the scenario's seed, else 0)"
     )
@@ -24,6 +24,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--out", type=Path, default=None, metavar="DIR", help="write flight.parquet and summary.json into DIR"
     )
+    p.add_argument("--json", action="store_true", help="print the flight summary as JSON instead of the text")
     p.set_defaults(func=run)
 
 
@@ -42,35 +43,44 @@ def run(args: argparse.Namespace) -> int:
         log = model.run()
     stats = tracking_stats(log)
     name = plan.name
-    print(f"scenario {name}")
-    print(log.summary())
-    print(stats)
+    summary = {
+        "scenario": str(args.scenario),
+        "name": name,
+        "seed": log.seed,
+        "duration_s": float(log.time[-1]),
+        "divergence": None
+        if log.divergence is None
+        else {"time_s": log.divergence.time, "reason": log.divergence.reason},
+        "timings": {
+            "total_s": log.timings.total,
+            "flight_loop_s": log.timings.flight,
+            "realtime_factor": log.timings.realtime_factor,
+        },
+        "tracking": stats.as_dict(),
+        "sensor_biases": dict(log.sensor_biases),
+    }
+
+    def text(*parts: object) -> None:
+        if not args.json:
+            print(*parts)
+
+    text(f"scenario {name}")
+    text(log.summary())
+    text(stats)
     if args.plot is not None:
         import matplotlib
 
         matplotlib.use("Agg")
         args.plot.parent.mkdir(parents=True, exist_ok=True)
         log.plot(path=str(args.plot))
-        print(f"plot: {args.plot}")
+        text(f"plot: {args.plot}")
     if args.out is not None:
+        from testbed.tables import frame_table, write_parquet
+
         args.out.mkdir(parents=True, exist_ok=True)
-        log.to_pandas().to_parquet(args.out / "flight.parquet")
-        summary = {
-            "scenario": str(args.scenario),
-            "name": name,
-            "seed": log.seed,
-            "duration": float(log.time[-1]),
-            "divergence": None
-            if log.divergence is None
-            else {"time": log.divergence.time, "reason": log.divergence.reason},
-            "timings": {
-                "total_s": log.timings.total,
-                "flight_loop_s": log.timings.flight,
-                "realtime_factor": log.timings.realtime_factor,
-            },
-            "tracking": stats.as_dict(),
-            "sensor_biases": dict(log.sensor_biases),
-        }
+        write_parquet(frame_table(log.to_pandas(), log.fields()), args.out / "flight.parquet")
         (args.out / "summary.json").write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
-        print(f"log: {args.out / 'flight.parquet'}")
+        text(f"log: {args.out / 'flight.parquet'}")
+    if args.json:
+        print(json.dumps(summary, indent=1))
     return 1 if log.diverged else 0

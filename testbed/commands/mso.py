@@ -15,7 +15,14 @@ from pathlib import Path
 
 
 def register(sub: argparse._SubParsersAction) -> None:
-    p = sub.add_parser("mso", help="stream MSO sets to a JSON-lines file, smallest first, resumable")
+    p = sub.add_parser(
+        "mso",
+        help="stream MSO sets to a JSON-lines file, smallest first, resumable",
+        description="Enumerate the minimal structurally overdetermined (MSO) sets of a model in "
+        "nondecreasing size by integer programming and append one JSON line per set (equations, "
+        "residual equation, matching) to --out. Run it again with the same --out to resume: the sets "
+        "already in the file are cut from the search. Stop at --limit sets or with Ctrl-C.",
+    )
     p.add_argument("model", help="model file (.yaml or .json)")
     p.add_argument("--out", required=True, type=Path, help="JSON-lines file (appended; resumes)")
     p.add_argument("--max-size", type=int, help="only MSOs with at most this many equations")
@@ -55,8 +62,6 @@ def _existing(path: Path, model) -> list[list[str]]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
     from fdi.model import load_model
     from fdi.mso import SmallestMSOSearch
 
@@ -71,7 +76,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"resuming: {len(done)} MSOs already in {args.out}")
     found = 0
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    bar = tqdm(desc="MSO sets", unit=" sets", initial=len(done), total=args.limit)
+    from fdi.progress import progress_bar
+
+    bar = progress_bar(desc="MSO sets", unit=" sets", initial=len(done), total=args.limit)
     try:
         with args.out.open("a", encoding="utf-8") as f:
             for sol in search.enumerate(limit=remaining, max_size=args.max_size, any_of=faults):

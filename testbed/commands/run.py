@@ -18,13 +18,20 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "residuals.png). Exit 0 when the run does what the scenario expects, 1 when not (missed "
         "detection, false alarm, wrong isolation, divergence), 2 for a bad scenario.",
     )
-    p.add_argument("scenario", type=Path, help="scenario YAML file")
+    p.add_argument(
+        "scenario", type=Path, help="scenario YAML file, or the name of a shipped scenario (prop_blade)"
+    )
     p.add_argument("--seed", type=int, default=None, help="root seed (default: the scenario's)")
     p.add_argument(
         "--out", type=Path, default=Path("results"), metavar="DIR", help="results root (default: results/)"
     )
     p.add_argument("--no-plot", action="store_true", help="do not draw residuals.png")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument(
+        "--json",
+        action="store_true",
+        help="print summary.json (and the result folder) instead of the text summary",
+    )
     p.set_defaults(func=run)
 
 
@@ -46,6 +53,11 @@ def run(args: argparse.Namespace) -> int:
     result = run_scenario(scenario, seed=args.seed, results=args.out, progress=progress)
     folder = write_results(result, args.out, plot=not args.no_plot)
     s = summary(result)
+    if args.json:
+        import json
+
+        print(json.dumps({"folder": str(folder), "summary": s}, indent=1))
+        return 0 if s["verdict"]["pass"] else 1
     print(human_summary(s))
     print(f"results: {folder}")
     if (folder / "residuals.png").is_file():

@@ -133,6 +133,26 @@ def observed_signs(
     return out
 
 
+def with_eta(progress: Progress | None, flights: int) -> Progress | None:
+    """``progress`` with the remaining time appended to each calibration-flight line (the
+    mean time per flight so far times the flights left)."""
+    if progress is None:
+        return None
+    t0 = time.perf_counter()
+    done = 0
+
+    def report(message: str) -> None:
+        nonlocal done
+        if message.startswith("calibration flight "):
+            done += 1
+            left = flights - done
+            if left > 0:
+                message += f"; ETA {(time.perf_counter() - t0) / done * left:.0f} s"
+        progress(message)
+
+    return report
+
+
 def calibration_for(
     scenario: Scenario, fdi: FdiSetup, seeds: tuple[int, ...], results: Path, progress: Progress | None
 ) -> Calibration:
@@ -149,7 +169,7 @@ def calibration_for(
     if progress:
         progress(f"calibration: {len(seeds)} fault-free flights (key {key})")
     banks = prebuild(fdi)
-    cal, first = calibrate(scenario, fdi, seeds, key=key, progress=progress)
+    cal, first = calibrate(scenario, fdi, seeds, key=key, progress=with_eta(progress, len(seeds)))
     sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
     cal = replace(cal, sensitivity=sens)
     write_json_atomic(path, cal.to_json())
