@@ -22,11 +22,22 @@ def _rows(folder: Path) -> pd.DataFrame:
     return df[keep].sort_values("run_id").reset_index(drop=True)
 
 
-def test_scheduler_local_matches_the_process_pool(tmp_path: Path) -> None:
+def test_scheduler_local_matches_the_process_pool(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     pytest.importorskip("distributed")
     a, b = tmp_path / "dask", tmp_path / "pool"
     assert main(["campaign", str(SHIPPED), "--out", str(a), "--scheduler", "local", *SMALL]) == 0
-    assert main(["campaign", str(SHIPPED), "--out", str(b), "--workers", "2", *SMALL]) == 0
+    capsys.readouterr()
+    loud = [x for x in SMALL if x != "--quiet"]
+    assert main(["campaign", "prop_blade_mc", "--out", str(b), "--workers", "2", *loud]) == 0  # by name
+    log = capsys.readouterr().err  # not a terminal: plain progress lines, no bar redraws
+    assert "\r" not in log and "calibration: 2/2 (100%)" in log and "prop_blade_mc: 3/3 (100%)" in log
+    assert main(["campaign", str(SHIPPED), "--out", str(b), "--json", *SMALL]) == 0  # resumes: all stored
+    out = json.loads(capsys.readouterr().out)
+    assert out["folder"] == str(b) and out["summary"]["runs"]["stored"] == 3
+    assert main(["compare", str(a), str(b), "--json"]) == 0
+    cmp = json.loads(capsys.readouterr().out)
+    assert len(cmp["campaigns"]) == 2 and cmp["stamp"]["root_seeds"] == [out["summary"]["root_seed"]]
+    assert all(len(r["values"]) == 2 and r["values"][0] == r["values"][1] for r in cmp["rows"])
     ra, rb = _rows(a), _rows(b)
     assert len(ra) == 3
     pd.testing.assert_frame_equal(ra, rb)

@@ -155,6 +155,18 @@ def test_outputs_carry_units_and_validate_against_the_shipped_schema(
     assert mode == 0o777 & ~_umask(), oct(mode)  # the user's umask, not mkdtemp's 0700
 
 
+def test_run_json_by_name(
+    runs: dict[str, tuple[Path, dict]], results_root: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`testbed run prop_blade --json`: the shipped scenario by name, summary.json on stdout
+    (the calibration is the session's cached one)."""
+    capsys.readouterr()
+    assert main(["run", "prop_blade", "--out", str(results_root), "--json", "--no-plot", "--quiet"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["summary"] == runs["prop_blade"][1]
+    assert json.loads((Path(out["folder"]) / "summary.json").read_text()) == out["summary"]
+
+
 def _umask() -> int:
     from testbed.run.cache import current_umask
 

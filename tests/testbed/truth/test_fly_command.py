@@ -6,6 +6,7 @@ import json
 import textwrap
 
 import pandas as pd
+import pyarrow.parquet as pq
 
 from testbed.cli import main
 
@@ -38,6 +39,14 @@ def test_fly_writes_plot_and_log(tmp_path, capsys) -> None:
     assert len(df) == 2001 and "a_m_x" in df and "f0_active" in df
     summary = json.loads((tmp_path / "out" / "summary.json").read_text())
     assert summary["seed"] == 9 and summary["divergence"] is None
+    units = {
+        f.name: (f.metadata or {}).get(b"unit", b"").decode()
+        for f in pq.read_schema(tmp_path / "out" / "flight.parquet")
+    }
+    assert all(units.values()) and units["time_s"] == "s" and units["V_a"] == "m/s"
+    assert main(["fly", str(f), "--seed", "9", "--json"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    assert {**again, "timings": None} == {**summary, "timings": None}  # the same flight, other wall times
 
 
 def test_fly_bad_scenario_exits_2_with_a_located_message(tmp_path, capsys) -> None:
