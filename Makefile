@@ -1,4 +1,4 @@
-# Two entry points: `make run` (the paper's experiment) and `make test`.
+# Two entry points: `make run` (the paper's experiment, Sec. V-C) and `make test`.
 # Each creates .venv on first use.
 PYTHON ?= python3
 VENV   := .venv
@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 setup: $(STAMP)
 
 run: $(STAMP)
-	$(VENV)/bin/testbed run scenarios/prop_blade.yaml
+	$(VENV)/bin/testbed run prop_blade
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check .
