@@ -95,7 +95,9 @@ class PlainProgress:
         pass
 
     def reset(self, total: int | None = None) -> None:
-        """Start over (a new phase of the same work)."""
+        """Start over (a new phase of the same work), after a last line for the phase done."""
+        if self.n != self.initial:
+            self._write(time.perf_counter())
         self.n = self.initial = 0
         self.total = total
         self._start = self._last = time.perf_counter()
