@@ -3,12 +3,15 @@
 The fresh environment gets the wheel alone (``--no-deps``); its dependencies come from this
 test environment's site-packages through a ``.pth`` line, so the test downloads nothing.
 A ``.pth`` line adds a folder without processing the ``.pth`` files inside it, so the
-editable install of this checkout stays invisible to the fresh environment.
+editable install of this checkout stays invisible to the fresh environment. ``analyze`` runs
+with ``--no-mtes``: the MTES estimate is CPU time, not a lookup of packaged data, and the
+test stays at seconds.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -70,6 +73,12 @@ def _run(cmd: list[str], cwd: Path, env: dict[str, str], timeout: float = 600) -
 @pytest.mark.slow
 def test_installed_wheel_runs_from_another_folder(tmp_path: Path) -> None:
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    source = tmp_path / "source"  # a copy: the build leaves build/ and *.egg-info behind
+    source.mkdir()
+    for name in ("pyproject.toml", "README.md", "LICENSE"):
+        shutil.copy2(ROOT / name, source / name)
+    for folder in TREES:
+        shutil.copytree(ROOT / folder, source / folder, ignore=shutil.ignore_patterns("__pycache__", "*.so"))
     wheels = tmp_path / "wheels"
     _run(
         [
@@ -82,7 +91,7 @@ def test_installed_wheel_runs_from_another_folder(tmp_path: Path) -> None:
             "--no-build-isolation",
             "-w",
             str(wheels),
-            str(ROOT),
+            str(source),
         ],
         tmp_path,
         env,
@@ -123,7 +132,9 @@ def test_installed_wheel_runs_from_another_folder(tmp_path: Path) -> None:
     run = _run([testbed, "run", "prop_blade", "--no-plot", "--quiet"], work, env)
     assert "verdict: PASS" in run.stdout
     assert list((work / "results" / "prop_blade").glob("*/summary.json")), "results go to ./results"
-    analyze = _run([testbed, "analyze", "fixed_wing_uav"], work, env).stdout
+    analyze = _run(
+        [testbed, "analyze", "fixed_wing_uav", "--no-mtes"], work, env
+    ).stdout  # MTES: CPU, not data
     assert "detectable faults" in analyze
     lint = _run([testbed, "lint", "fixed_wing_uav"], work, env)
     assert lint.returncode == 0
