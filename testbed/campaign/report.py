@@ -142,7 +142,7 @@ def plot_detection(summary: dict[str, Any], path: Path) -> Path:
                 d["chance"], ls="--", color="tab:gray", lw=1.0, label="chance: a false alarm after the onset"
             )
         ax.set_ylim(-0.03, 1.05)
-        ax.set_xlabel(_magnitude_label(d["kind"], d["target"]))
+        ax.set_xlabel(_magnitude_label(d["kind"], d["target"]), fontsize=8)
         ax.set_ylabel("detection probability [-]")
         ax.set_title(f"{d['family']}: {d['k']}/{d['n']} detected", fontsize=9)
         ax.grid(True, lw=0.3)
@@ -151,13 +151,13 @@ def plot_detection(summary: dict[str, Any], path: Path) -> Path:
 
 
 def _magnitude_label(kind: str, target: str) -> str:
-    """``propeller_damage magnitude [1]: C_T and C_P scaled by (1 - magnitude)``."""
+    """``propeller_damage magnitude [1]`` and, below, what the magnitude does."""
     from testbed.truth.faults import FAULT_KINDS
 
     from .rows import magnitude_unit
 
     cls = FAULT_KINDS.get(kind)
-    what = f": {cls.description}" if cls is not None and getattr(cls, "description", "") else ""
+    what = f"\n({cls.description})" if cls is not None and getattr(cls, "description", "") else ""
     return f"{kind} magnitude [{magnitude_unit(kind, target) or '?'}]{what}"
 
 
