@@ -27,7 +27,7 @@ TREES = {
     "aircraft": "testbed.data.aircraft",
     "scenarios": "testbed.data.scenarios",
 }
-DATA_SUFFIXES = {".py", ".yaml", ".json", ".xml", ".md"}
+DATA_SUFFIXES = {".py", ".yaml", ".json", ".xml", ".md", ".c", ".h"}
 NOT_PACKAGED = {"__pycache__", "figures"}
 
 
