@@ -29,3 +29,18 @@ def test_fdt_export_without_the_toolbox(monkeypatch: pytest.MonkeyPatch) -> None
     monkeypatch.setitem(sys.modules, "faultdiagnosistoolbox", None)
     with pytest.raises(MissingExtraError, match=r"fdi-testbed\[fdt\]"):
         to_fdt(model_from_rows([["x"], ["x"]]))
+
+
+def test_resource_references_name_only_trusted_packages() -> None:
+    from fdi.errors import ModelError
+    from fdi.resources import resource_path
+
+    assert resource_path("testbed.data.aircraft/skywalker2013/parameters.yaml").is_file()
+    for bad, why in (
+        ("os/path.py", "only data of the packages"),
+        ("testbed/../../etc/passwd", "package/relative/path"),
+        ("testbed.data.aircraft/nothing.yaml", "no such file"),
+        ("testbed", "package/relative/path"),
+    ):
+        with pytest.raises(ModelError, match=why):
+            resource_path(bad)
