@@ -104,6 +104,10 @@ def test_outputs_validate_and_carry_units(reference: CampaignResult, tmp_path: P
     tags.close()
     assert tags.stack == [] and tags.count["img"] == len(PLOTS) and tags.count["table"] >= 5
     assert set(tags.hrefs) <= set(tags.ids) and len(tags.hrefs) >= 5  # contents -> anchored sections
+
+
+def test_report_html_renders_in_headless_chromium(reference: CampaignResult, tmp_path: Path) -> None:
+    folder = reference.folder
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     if chromium is None:
         pytest.skip("no Chromium: `apt-get install chromium` for the screenshot check (docs/outputs.md)")
@@ -128,7 +132,11 @@ def test_outputs_validate_and_carry_units(reference: CampaignResult, tmp_path: P
         timeout=120,
         check=True,
     )
-    assert shot.stat().st_size > 20_000  # a rendered page, not a blank one
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(shot)[..., :3]
+    inked = float((pixels.min(axis=2) < 0.9).mean())
+    assert pixels.shape[:2] == (1600, 1200) and inked > 0.03, inked  # text, tables and plots, not a blank page
 
 
 def test_shipped_campaign_at_reduced_count(reference: CampaignResult) -> None:
