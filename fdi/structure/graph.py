@@ -102,4 +102,4 @@ def from_networkx(graph: nx.Graph, *, name: str | None = None) -> StructuralMode
                 group=str(data.get("group", "")),
             )
         )
-    return StructuralModel(equations, name=name or str(graph.graph.get("name") or "model"))
+    return StructuralModel(tuple(equations), name=name or str(graph.graph.get("name") or "model"))
