@@ -191,7 +191,9 @@ def timeseries(result: RunResult) -> Any:
     n = len(log.time)
     for name, r in result.residuals.items():
         if name in cols:
-            raise ValueError(f"residual '{name}' has the name of a logged signal")
+            from testbed.errors import ScenarioError
+
+            raise ScenarioError(f"residual '{name}' has the name of a logged signal: name it otherwise")
         cols[name] = r[:n]
     for name, a in result.alarms.items():
         cols[f"alarm_{name}"] = np.asarray(a[:n], dtype=bool)

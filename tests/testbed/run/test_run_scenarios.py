@@ -201,6 +201,11 @@ def test_a_diverging_run_writes_its_reason_and_exits_non_zero(
     assert s["divergence"]["reason"].startswith("flight diverged")
     assert s["divergence"]["time_s"] > 16.0
     assert not s["verdict"]["pass"]
+    import jsonschema
+
+    from testbed.data import schema_path
+
+    jsonschema.validate(s, json.loads(schema_path("run-summary").read_text()))  # the diverged layout too
     assert "diverged" in capsys.readouterr().out
 
 
