@@ -173,8 +173,9 @@ class CampaignFolder:
         target = self.path / ROWS_FILE
         write_parquet(rows_table([o.row for o in outcomes]), target)
         keys = sorted({k for o in outcomes for k in o.timing})
-        tdf = pd.DataFrame(
-            [{"run_id": o.row.run_id, **o.timing} for o in outcomes], columns=["run_id", *keys]
+        tdf = pd.DataFrame(  # wall-clock seconds: every time column ends in _s
+            [{"run_id": o.row.run_id, **{f"{k}_s": v for k, v in o.timing.items()}} for o in outcomes],
+            columns=["run_id", *(f"{k}_s" for k in keys)],
         )
         ttmp = self.path / f".{TIMINGS_FILE}.{os.getpid()}.tmp"
         tdf.to_csv(ttmp, index=False)

@@ -280,7 +280,8 @@ def write_results(result: RunResult, results: Path, *, plot: bool = True, run: s
         s = summary(result)
         (tmp / SUMMARY).write_text(json.dumps(s, indent=1) + "\n", encoding="utf-8")
         (tmp / "timings.json").write_text(
-            json.dumps({k: round(v, 3) for k, v in result.timings.items()}, indent=1) + "\n", encoding="utf-8"
+            json.dumps({f"{k}_s": round(v, 3) for k, v in result.timings.items()}, indent=1) + "\n",
+            encoding="utf-8",
         )
         if result.log is not None and not result.diverged:
             from testbed.tables import frame_table, write_parquet

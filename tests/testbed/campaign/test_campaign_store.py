@@ -76,7 +76,7 @@ def test_merged_parquet_round_trips_rows(tmp_path: Path, campaign) -> None:
     assert [type(r.false_alarms) for r in from_parquet if r.false_alarms is not None] == [int, int]
     assert from_parquet[2].status == "diverged" and from_parquet[2].reason == "flight stall at 31 s"
     timings = (tmp_path / "c" / "timings.csv").read_text().splitlines()
-    assert timings[0] == "run_id,total" and len(timings) == 5
+    assert timings[0] == "run_id,total_s" and len(timings) == 5
 
 
 def test_row_json_round_trip(campaign) -> None:
