@@ -29,7 +29,9 @@ class HelpFormatter(argparse.HelpFormatter):
         default = action.default
         if (
             "default" in text
-            or default in (None, False, argparse.SUPPRESS)
+            or default is None
+            or default is False  # a flag (0 is a default worth showing: `is`, not `==`)
+            or default == argparse.SUPPRESS
             or not action.option_strings
             or isinstance(action, (argparse._HelpAction, argparse._VersionAction))
         ):

@@ -33,6 +33,9 @@ def test_help_shows_defaults(capsys: pytest.CaptureFixture[str]) -> None:
     text = " ".join(capsys.readouterr().out.split())
     assert "(default: 120.0)" in text and "(default: 11)" in text and "(default: cruise_turns)" in text
     assert "(default: None)" not in text and "(default: False)" not in text
+    with pytest.raises(SystemExit):
+        main(["analyze", "--help"])
+    assert "seed of the randomised MSO count estimate (default: 0)" in " ".join(capsys.readouterr().out.split())
 
 
 def test_a_closed_pipe_ends_quietly() -> None:
