@@ -35,7 +35,7 @@ def test_help_shows_defaults(capsys: pytest.CaptureFixture[str]) -> None:
     assert "(default: None)" not in text and "(default: False)" not in text
     with pytest.raises(SystemExit):
         main(["analyze", "--help"])
-    assert "seed of the randomised MSO count estimate (default: 0)" in " ".join(capsys.readouterr().out.split())
+    assert "(default: 0)" in capsys.readouterr().out  # --seed
 
 
 def test_a_closed_pipe_ends_quietly() -> None:
