@@ -138,3 +138,15 @@ def test_installed_wheel_runs_from_another_folder(tmp_path: Path) -> None:
     assert "detectable faults" in analyze
     lint = _run([testbed, "lint", "fixed_wing_uav"], work, env)
     assert lint.returncode == 0
+
+
+def test_no_path_is_computed_from_the_source_layout() -> None:
+    """Package code finds its data with importlib.resources (fdi.resources, testbed.data)."""
+    offenders = [
+        f"{p.relative_to(ROOT)}:{i}"
+        for package in ("fdi", "testbed")
+        for p in sorted((ROOT / package).rglob("*.py"))
+        for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+        if "__file__" in line or ".parents[" in line
+    ]
+    assert offenders == [], "use fdi.resources.package_dir / testbed.data instead"
