@@ -23,21 +23,24 @@ from typing import Any
 from testbed.config.binding import binding_digest
 from testbed.config.campaign import Campaign, ExecutorConfig, run_id
 from testbed.errors import SimulationError
-from testbed.run.cache import code_version, read_json, write_json_atomic
+from testbed.run.cache import code_version, write_json_atomic
 from testbed.run.calibration import Calibration
 
 from .calibration import (
     CalibrationFlight,
     calibration_flight,
     calibration_record,
+    identification_failure,
+    identify_task,
     pooled_calibration,
     sensitivity_task,
+    threshold_flights,
     with_sensitivity,
 )
 from .execute import Crashed, Engine, make_engine
 from .rows import Row, RunOutcome, failed_row, run_one
 from .stats import campaign_summary, format_summary
-from .store import CALIBRATION_FILE, CampaignFolder
+from .store import CampaignFolder
 
 SUMMARY_FILE = "summary.json"
 #: Campaign modules whose code shapes a row (a change invalidates stored rows).
@@ -106,10 +109,23 @@ def _calibrate(
     if cals is not None:
         log(f"calibration: stored ({len(cals)} FDI unit(s))")
         return cals
-    k, n = campaign.fdi_units, campaign.calibration_flights
-    log(f"calibration: {k} FDI unit(s) x {n} dispersed fault-free flights")
+    k = campaign.fdi_units
+    ident: dict[int, dict[str, Any]] = {}
+    if campaign.base.fdi.identify is not None:
+        fit = campaign.base.fdi.identify.fit_flights
+        log(f"identification: {k} FDI unit(s), each on its first {fit} calibration flights")
+        with _bar(k, 0, "identification", progress) as bar:
+            for u, res in engine.imap(identify_task, (campaign,), [(u,) for u in range(k)]):
+                if isinstance(res, Crashed):
+                    raise SimulationError(f"an identification task crashed its worker: {res.reason}")
+                if "failure" in res:
+                    raise identification_failure(u, res)
+                ident[u] = res
+                bar.update(1)
+    span = threshold_flights(campaign)
+    log(f"calibration: {k} FDI unit(s) x {len(span)} dispersed fault-free flights")
     flights: dict[int, list[CalibrationFlight]] = {u: [] for u in range(k)}
-    tasks = [(u, j) for u in range(k) for j in range(n)]
+    tasks = [(u, j, ident.get(u, {}).get("parameters")) for u in range(k) for j in span]
     with _bar(len(tasks), 0, "calibration", progress) as bar:
         for _, flight in engine.imap(calibration_flight, (campaign,), tasks):
             if isinstance(flight, Crashed):
@@ -119,7 +135,11 @@ def _calibrate(
     pooled = []
     for u in range(k):
         flights[u].sort(key=lambda f: f.index)
-        pooled.append(pooled_calibration(campaign, flights[u], key=f"{key}-unit{u}"))
+        pooled.append(
+            pooled_calibration(campaign, flights[u], key=f"{key}-unit{u}", unit=u, identification=ident.get(u))
+        )
+        for w in pooled[-1].sequential.get("warnings", ()):
+            log(f"calibration: FDI unit {u}: warning: {w}")
     firsts = [next(f.index for f in flights[u] if f.failure is None) for u in range(k)]
     log(f"fault sensitivity: emulated faults on one calibration flight per unit ({k})")
     sens: dict[int, dict[str, dict[str, float]]] = {}
@@ -215,7 +235,7 @@ def run_campaign(
                 f"interrupted: {len(rows)} of {len(planned)} runs stored; run the same command again to resume"
             )
             raise KeyboardInterrupt
-        summary = campaign_summary(record, rows, read_json(folder.path / CALIBRATION_FILE))
+        summary = campaign_summary(record, rows, folder.calibration_record())
         write_json_atomic(folder.path / SUMMARY_FILE, summary)
         if report:
             from .report import write_report
@@ -240,7 +260,7 @@ def rebuild(folder: Path, *, report: bool = True) -> dict[str, Any]:
     from .store import load_rows
 
     record, rows = load_rows(folder)
-    summary = campaign_summary(record, rows, read_json(Path(folder) / CALIBRATION_FILE))
+    summary = campaign_summary(record, rows, CampaignFolder(folder).calibration_record())
     write_json_atomic(Path(folder) / SUMMARY_FILE, summary)
     if report:
         from .report import write_report

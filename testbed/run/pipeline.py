@@ -19,13 +19,14 @@ from typing import Any
 
 import numpy as np
 
+from fdi.model import StructuralModel
 from testbed.config import Scenario
 from testbed.config.binding import binding_digest
 from testbed.errors import SimulationError
 from testbed.truth import FlightLog
 
 from .bank import FdiSetup, build_fdi, seed_streams
-from .cache import cache_dir, code_version, read_json, write_json_atomic
+from .cache import Unusable, cache_dir, code_version, note, read_checked_json, write_checked_json
 from .calibration import Calibration, calibrate, fly
 from .detection import RunDetection, detect
 from .isolation import Hypothesis, Isolation, hypotheses, isolate, isolation_verdict
@@ -155,16 +156,50 @@ def with_eta(progress: Progress | None, flights: int) -> Progress | None:
     return report
 
 
+def calibration_file(results: Path, key: str) -> Path:
+    """The cache entry of calibration ``key``: named by the key alone (the content), so a
+    renamed scenario, or another scenario with the same fault-free flight, reuses it."""
+    return cache_dir(results) / f"calibration-{key}.json"
+
+
+def cached_calibration(path: Path, key: str, names: tuple[str, ...]) -> Calibration | None:
+    """The calibration stored at ``path`` if it is usable: None when there is none.
+
+    Raises
+    ------
+    Unusable
+        The entry does not parse, fails its checksum, holds another key or does not
+        calibrate exactly the residuals ``names``.
+    """
+    data = read_checked_json(path)
+    if data is None:
+        return None
+    if data.get("key") != key:
+        raise Unusable(f"holds calibration {data.get('key')!r}, not {key!r}")
+    try:
+        cal = Calibration.from_json(data["calibration"])
+    except (KeyError, TypeError, ValueError, AttributeError) as exc:
+        raise Unusable(f"is not a calibration ({type(exc).__name__}: {exc})") from None
+    if cal.key != key or sorted(cal.residuals) != sorted(names):
+        raise Unusable("does not calibrate this bank's residuals")
+    return cal
+
+
 def calibration_for(
     scenario: Scenario, fdi: FdiSetup, seeds: tuple[int, ...], results: Path, progress: Progress | None
 ) -> Calibration:
+    """The scenario's calibration: from the cache when a usable entry exists, else flown
+    (and stored). A damaged entry is rebuilt, with a note on stderr."""
     key = scenario.calibration_key(
         fdi.model_hash, fdi.bank_hash(), binding_digest(scenario.model), code_version()
     )
-    path = cache_dir(results) / f"{scenario.name}-{key}.json"
-    data = read_json(path)
-    if data is not None and data.get("key") == key:
-        cal = Calibration.from_json(data)
+    path = calibration_file(results, key)
+    try:
+        cal = cached_calibration(path, key, fdi.names)
+    except Unusable as why:  # rebuilt below, replacing the entry
+        cal = None
+        note(f"calibration cache entry {path} {why}; calibrating again")
+    if cal is not None:
         if progress:
             progress(f"calibration: cached ({len(cal.seeds)} flights, {path})")
         return cal
@@ -195,7 +230,7 @@ def calibration_for(
     sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
     params = dict(fdi.parameters) if ident is not None else {}
     cal = replace(cal, sensitivity=sens, parameters=params, identification=report)
-    write_json_atomic(path, cal.to_json())
+    write_checked_json(path, {"key": key, "calibration": cal.to_json()})
     return cal
 
 
@@ -203,8 +238,13 @@ def unit_of(fdi: FdiSetup, cal: Calibration) -> FdiSetup:
     """The FDI unit a calibration belongs to: with its identified parameters, when it has any."""
     if not cal.parameters:
         return fdi
+    return with_parameters(fdi, cal.parameters)
+
+
+def with_parameters(fdi: FdiSetup, parameters: dict[str, float]) -> FdiSetup:
+    """The unit with some parameter values replaced (its bank is not rebuilt)."""
     values = dict(fdi.parameters)
-    values.update(cal.parameters)
+    values.update(parameters)
     nominal = fdi.model.symbolic.parameters if fdi.model.symbolic is not None else {}
     factors = {k: (v / nominal[k] if nominal.get(k) else 1.0) for k, v in values.items()}
     return replace(fdi, bank=fdi.bank.with_parameters(values), parameters=values, factors=factors)
@@ -272,8 +312,11 @@ def run_scenario(
     seed: int | None = None,
     results: Path = Path("results"),
     progress: Progress | None = None,
+    model: StructuralModel | None = None,
 ) -> RunResult:
     """Calibrate (or reuse the cached calibration), fly the scenario and score it.
+
+    ``model`` is the scenario's model when the caller has already loaded it.
 
     A flight that diverges gives a result with ``failure`` set (no scores); when fewer than
     half of the calibration flights complete, :class:`~testbed.errors.SimulationError`.
@@ -283,7 +326,7 @@ def run_scenario(
         scenario = scenario.with_seed(seed)
     policy = scenario.fdi.thresholds
     streams = seed_streams(scenario.seed, policy.calibration_flights)
-    fdi = build_fdi(scenario, seed=streams["parameters"])
+    fdi = build_fdi(scenario, seed=streams["parameters"], model=model)
     t1 = time.perf_counter()
     if progress:
         progress(
