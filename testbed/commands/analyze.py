@@ -213,7 +213,6 @@ PLACEMENT_LIMIT = 20
 
 def _sensor_placement(args: argparse.Namespace) -> int:
     """``--sensor-placement``: structural and realizable placement for both goals."""
-    from pathlib import Path
 
     from fdi.errors import AnalysisError
     from fdi.model import load_model
