@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-COMMIT = re.compile(r"[Cc]ommits? `?([0-9a-f]{7,40})\b")
+COMMIT = re.compile(r"[Cc]ommits?:? `?([0-9a-f]{7,40})\b")
 LINK = re.compile(r"\]\(([^)#\s]+)(#[^)]*)?\)")
 
 
