@@ -198,7 +198,7 @@ def fault_class(kind: str) -> type[Fault]:
         raise FieldError(
             "FaultSpec",
             "kind",
-            f"unknown fault kind '{kind}'{did_you_mean(str(kind), FAULT_KINDS)}; allowed: {', '.join(FAULT_KINDS)}",
+            f"unknown fault kind {str(kind)!r}{did_you_mean(str(kind), FAULT_KINDS)}; allowed: {', '.join(FAULT_KINDS)}",
         ) from None
 
 
