@@ -71,3 +71,17 @@ def test_relative_links_resolve(page: Path) -> None:
         if "://" in target:
             continue
         assert (page.parent / target).exists(), f"{page.relative_to(ROOT)}: broken link {target}"
+
+
+def test_nothing_shipped_cites_a_file_outside_the_repository() -> None:
+    """Docstrings and data files cite the primary literature, not the team's notes."""
+    outside = ("REFERENCE.md", "/work/shared")
+    offenders = [
+        f"{p.relative_to(ROOT)}:{i}"
+        for folder in ("fdi", "testbed", "aircraft", "scenarios", "docs")
+        for p in sorted((ROOT / folder).rglob("*"))
+        if p.suffix in {".py", ".yaml", ".md", ".xml", ".json", ".c", ".h"} and "__pycache__" not in p.parts
+        for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+        if any(s in line for s in outside)
+    ]
+    assert offenders == [], "cite the paper or book instead"

@@ -5,8 +5,9 @@
 # aircraft (aircraft/skywalker2013/) is generated from the same file.  Groups are for reading
 # only: leaf names are global and must be unique.
 #
-# Sources: Skywalker-2013 simulator parameters (REFERENCE.md, from last_letter), ISA (US
-# Standard Atmosphere 1976), WGS84.  Deviations from the published numbers are marked.
+# Sources: the Skywalker-2013 parameter set of the paper's authors' simulator, last_letter
+# (G. Zogopoulos Papaliakos, https://github.com/Georacer/last_letter), ISA (US Standard
+# Atmosphere 1976), WGS84.  Deviations from the published numbers are marked.
 
 geometry:
   S: 0.45            # wing area [m^2]

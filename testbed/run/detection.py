@@ -5,8 +5,10 @@ For residual ``i`` with calibration (mean ``mu_i``, std ``s_i``, threshold ``J_i
     z_i(t) = (r_i(t) - mu_i) / s_i          normalised residual
     u_i(t) = |z_i(t)| / J_i                 > 1: outside the threshold band mu_i +- J_i s_i
 
-The per-sample exceedances ``u > 1`` then pass a temporal filter (REFERENCE.md: per-sample
-thresholds alone raise hundreds of false alarms per hour):
+The per-sample exceedances ``u > 1`` then pass a temporal filter, because per-sample
+thresholds alone raise hundreds of false alarms per hour (at 100 Hz, a per-sample false-alarm
+probability of 1e-3 is 360 alarms an hour). The filters are elementary change detectors
+(Basseville and Nikiforov [1]_, ch. 2):
 
 * persistence k-of-n: the alarm is on while at least k of the last n samples exceed;
 * CUSUM: ``g = max(0, g + (u - drift) dt)``, the alarm is on while ``g > h``.
@@ -16,6 +18,11 @@ solver domain error), never exceed. An *alarm* is a rising edge of the filtered 
 Scoring follows the DX / DAMADICS conventions: a false alarm is an alarm before the fault
 onset (or any alarm in a fault-free run); the detection time is the first alarm at or
 after the onset; the delay is detection time minus onset.
+
+References
+----------
+.. [1] M. Basseville and I. V. Nikiforov, *Detection of Abrupt Changes: Theory and
+   Application*, Prentice Hall, 1993.
 """
 
 from __future__ import annotations
