@@ -169,7 +169,7 @@ def select_residual_generators(
     msos: Iterable[Iterable[str]] | None = None,
     *,
     causality: Causality = "int",
-    budget_s: float = 120.0,
+    budget_s: float | None = None,
     reject: Callable[[ResidualGenerator], bool] | None = None,
     progress: bool = False,
     exclude_equations: Iterable[str] = (),
@@ -187,8 +187,12 @@ def select_residual_generators(
     causality : {"int", "mixed", "der"}
         Causality of the structural target isolability (integral by default: the one valid
         generators can reach).
-    budget_s : float
-        Time budget of the fault-driven search.
+    budget_s : float, optional
+        Wall-clock budget of the fault-driven search in seconds: requirements still open when
+        it is spent are reported in ``unresolved_pairs``, so the answer then depends on the
+        machine's speed. None (the default): no clock; the search is bounded by
+        ``max_rounds`` and by the branch-and-bound node bound of each ILP, and gives the same
+        bank on every machine.
     reject : callable, optional
         Return True to discard a generator (e.g. a residual that is identically zero); its MSO
         is then cut from the search and the next smallest is tried.
@@ -264,7 +268,7 @@ def select_residual_generators(
                     if mat.size and ((mat[:, i] & ~mat[:, j]).any() if j >= 0 else mat[:, i].any()):
                         break
                 else:
-                    if time.perf_counter() - t0 > budget_s:
+                    if budget_s is not None and time.perf_counter() - t0 > budget_s:
                         unresolved.append((faults[i], faults[j] if j >= 0 else ""))
                         continue
                     solves += 1

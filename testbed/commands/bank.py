@@ -34,7 +34,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--duration", type=float, default=120.0, help="seconds of the screening flight to use")
     p.add_argument("--seed", type=int, default=11, help="seed of the screening flight")
     p.add_argument("--no-screen", action="store_true", help="structural selection only")
-    p.add_argument("--budget", type=float, default=600.0, help="time budget of the search in seconds")
+    p.add_argument(
+        "--budget",
+        type=float,
+        help="wall-clock budget of the search in seconds; pairs still open then are reported "
+        "(default: none, the same bank on every machine)",
+    )
     p.add_argument(
         "--keep",
         type=Path,
