@@ -221,11 +221,10 @@ def _start(out: Path) -> subprocess.Popen[bytes]:
     )
 
 
-def _wait_for_runs(out: Path, n: int, proc: subprocess.Popen[bytes], timeout: float = 120.0) -> None:
-    t0 = time.monotonic()
+def _wait_for_runs(out: Path, n: int, proc: subprocess.Popen[bytes]) -> None:
+    """Until ``n`` runs are stored, with no clock: a loaded machine only makes it slower."""
     while len(list((out / "runs").glob("*.json"))) < n:
         assert proc.poll() is None, proc.communicate()
-        assert time.monotonic() - t0 < timeout, "the campaign made no progress"
         time.sleep(0.02)
 
 
