@@ -33,12 +33,15 @@ class BankResult:
         Bit 1: damped-least-squares fallback; bit 2: previous value kept; bit 4: not finite.
     stats : dict
         Backend, timings, fallback counts.
+    units : mapping of str to str
+        Unit of each residual, its residual equation's ('' when the model cannot tell).
     """
 
     time: np.ndarray
     residuals: Mapping[str, np.ndarray]
     flags: Mapping[str, np.ndarray]
     stats: dict[str, Any] = field(default_factory=dict)
+    units: Mapping[str, str] = field(default_factory=dict)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -75,7 +78,7 @@ class BankResult:
             bad = self.flags[n] != 0
             if bad.any():
                 a.plot(self.time[bad], self.residuals[n][bad], "rx", ms=3, label="solver fallback")
-            a.set_ylabel(n, fontsize=7)
+            a.set_ylabel(f"{n} [{self.units.get(n) or '?'}]", fontsize=7)
             a.grid(True, lw=0.3)
         axes[-1].set_xlabel("time [s]")
         return axes
@@ -216,6 +219,17 @@ class ResidualBank:
         return hashlib.sha256(json.dumps(payload).encode()).hexdigest()[:24]
 
     @property
+    def units(self) -> dict[str, str]:
+        """Residual name -> the unit of its residual equation ('' when the model cannot tell;
+        see :meth:`fdi.model.symbolic.SymbolicData.equation_unit`)."""
+        sym = self.model.symbolic
+        assert sym is not None
+        return {
+            n: sym.equation_unit(g.residual) if g.residual in sym.equations else ""
+            for n, g in zip(self.names, self.generators, strict=True)
+        }
+
+    @property
     def plans(self) -> tuple[GeneratorPlan, ...]:
         """Evaluation plans, one per generator (built on first use)."""
         if self._plans is None:
@@ -275,6 +289,7 @@ class ResidualBank:
             time=t,
             residuals={n: res[i] for i, n in enumerate(self.names)},
             flags={n: flags[i] for i, n in enumerate(self.names)},
+            units=self.units,
             stats={
                 "backend": use,
                 "seconds": dt,

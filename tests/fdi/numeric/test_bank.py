@@ -193,3 +193,25 @@ def test_missing_signal_is_named(dc_motor) -> None:
     bank = ResidualBank(dc_motor, valid_generators(dc_motor), backend="python")
     with pytest.raises(SolverError, match="yw"):
         bank.run(np.arange(3.0), {"V": np.ones(3), "yi": np.ones(3), "yT": np.ones(3)})
+
+
+def test_results_and_plot_axes_carry_the_residual_units() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    m = native_model_from_text(
+        "variables: {unknown: [{name: x, unit: m}], measured: [{name: y1, unit: m}, y2, y3]}\n"
+        "equations: [{id: e1, eq: 'y1 = 2*x'}, {id: e2, eq: 'y2 = x + 1'}, {id: e3, eq: 'y3 = x**2'}]"
+    )
+    gens = [residual_generator(m, ["e1", "e2"], "e2"), residual_generator(m, ["e1", "e3"], "e3")]
+    bank = ResidualBank(m, gens, backend="python")
+    t = np.arange(3.0)
+    res = bank.run(t, {"y1": 2 * t, "y2": t + 1, "y3": t**2})
+    # e2: y2 - x - 1, y2 has no unit, x is in m; e3: y3 - x**2 names no unit of a variable
+    assert dict(res.units) == dict(bank.units) == {bank.names[0]: "m", bank.names[1]: ""}
+    axes = res.plot()
+    assert [a.get_ylabel() for a in axes] == [f"{bank.names[0]} [m]", f"{bank.names[1]} [?]"]
+    assert axes[-1].get_xlabel() == "time [s]"
+    plt.close("all")
