@@ -106,6 +106,20 @@ def test_outputs_validate_and_carry_units(reference: CampaignResult, tmp_path: P
     assert set(tags.hrefs) <= set(tags.ids) and len(tags.hrefs) >= 5  # contents -> anchored sections
 
 
+def test_every_axis_of_the_campaign_plots_names_its_unit(
+    reference: CampaignResult, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from testbed.campaign.report import PLOTS, write_report
+    from tests.plots import saved_figures
+
+    folder = tmp_path / "report"
+    folder.mkdir()
+    shutil.copy2(reference.folder / "campaign.json", folder / "campaign.json")
+    with saved_figures(monkeypatch) as seen:
+        write_report(folder, reference.summary, reference.rows)
+    assert seen == {name: [] for name in PLOTS}
+
+
 def test_report_html_renders_in_headless_chromium(reference: CampaignResult, tmp_path: Path) -> None:
     folder = reference.folder
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")

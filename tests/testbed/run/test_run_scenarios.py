@@ -180,6 +180,17 @@ def test_plot_command_redraws(runs: dict[str, tuple[Path, dict]], tmp_path: Path
     assert out.stat().st_size > 10_000
 
 
+def test_every_axis_of_residuals_png_names_its_unit(
+    runs: dict[str, tuple[Path, dict]], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from testbed.run.plotting import plot_run
+    from tests.plots import saved_figures
+
+    with saved_figures(monkeypatch) as seen:
+        plot_run(runs["prop_blade"][0], tmp_path / "residuals.png")
+    assert seen == {"residuals.png": []}
+
+
 DIVERGING = """
 name: dive
 seed: 2

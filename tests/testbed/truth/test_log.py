@@ -69,11 +69,14 @@ def test_to_pandas(healthy_segment: FlightLog) -> None:
 
 
 def test_plot(healthy_segment: FlightLog, tmp_path) -> None:
+    from tests.plots import axes_without_unit
+
     fig = healthy_segment.plot(path=str(tmp_path / "overview.png"))
     assert (tmp_path / "overview.png").stat().st_size > 10_000
-    assert len(fig.axes) == 10
+    assert len(fig.axes) == 10 and axes_without_unit(fig) == []
     fig = healthy_segment.plot(["V_a", "n_m"])
-    assert len(fig.axes) == 2
+    fig.canvas.draw()
+    assert len(fig.axes) == 2 and axes_without_unit(fig) == []
 
 
 def test_log_knows_config_seed_and_timings(healthy_segment: FlightLog) -> None:
