@@ -4,8 +4,8 @@ The fresh environment gets the wheel alone (``--no-deps``); its dependencies com
 test environment's site-packages through a ``.pth`` line, so the test downloads nothing.
 A ``.pth`` line adds a folder without processing the ``.pth`` files inside it, so the
 editable install of this checkout stays invisible to the fresh environment. ``analyze`` runs
-with ``--no-mtes``: the MTES estimate is CPU time, not a lookup of packaged data, and the
-test stays at seconds.
+with ``--no-mtes`` and node budgets of 1,000: the MSO and MTES counts are CPU time (12 of the
+test's 30 s with the default budgets), not a lookup of packaged data.
 """
 
 from __future__ import annotations
@@ -132,9 +132,8 @@ def test_installed_wheel_runs_from_another_folder(tmp_path: Path) -> None:
     run = _run([testbed, "run", "prop_blade", "--no-plot", "--quiet"], work, env)
     assert "verdict: PASS" in run.stdout
     assert list((work / "results" / "prop_blade").glob("*/summary.json")), "results go to ./results"
-    analyze = _run(
-        [testbed, "analyze", "fixed_wing_uav", "--no-mtes"], work, env
-    ).stdout  # MTES: CPU, not data
+    budgets = ["--no-mtes", "--mso-nodes", "1000", "--estimate-nodes", "1000"]  # counts: CPU, not data
+    analyze = _run([testbed, "analyze", "fixed_wing_uav", *budgets], work, env).stdout
     assert "detectable faults" in analyze
     lint = _run([testbed, "lint", "fixed_wing_uav"], work, env)
     assert lint.returncode == 0
