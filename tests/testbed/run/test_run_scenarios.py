@@ -167,6 +167,15 @@ def test_run_json_by_name(
     assert json.loads((Path(out["folder"]) / "summary.json").read_text()) == out["summary"]
 
 
+def test_the_readme_shows_what_run_prints(runs: dict[str, tuple[Path, dict]]) -> None:
+    """The README's sample of `testbed run prop_blade` is this code's output, not a memory."""
+    from testbed.run import human_summary
+
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = readme.split("What `testbed run prop_blade` prints", 1)[1].split("```\n", 1)[1].split("```", 1)[0]
+    assert block == human_summary(runs["prop_blade"][1]) + "\nresults: results/prop_blade/<run-id>\n"
+
+
 def _umask() -> int:
     from testbed.run.cache import current_umask
 
