@@ -127,16 +127,28 @@ def test_installed_wheel_runs_from_another_folder(tmp_path: Path) -> None:
     assert all(str(venv) in p for p in where.stdout.split()), where.stdout
 
     testbed = str(venv / "bin" / "testbed")
-    listing = _run([testbed, "scenarios"], work, env).stdout
-    assert "prop_blade" in listing and "cruise_nominal" in listing
-    run = _run([testbed, "run", "prop_blade", "--no-plot", "--quiet"], work, env)
-    assert "verdict: PASS" in run.stdout
+    # the run (16 calibration flights) flies while the other three commands run beside it
+    flight = subprocess.Popen(
+        [testbed, "run", "prop_blade", "--no-plot", "--quiet"],
+        cwd=work,
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        listing = _run([testbed, "scenarios"], work, env).stdout
+        assert "prop_blade" in listing and "cruise_nominal" in listing
+        budgets = ["--no-mtes", "--mso-nodes", "1000", "--estimate-nodes", "1000"]  # counts: CPU, not data
+        analyze = _run([testbed, "analyze", "fixed_wing_uav", *budgets], work, env).stdout
+        assert "detectable faults" in analyze
+        _run([testbed, "lint", "fixed_wing_uav"], work, env)
+        out, err = flight.communicate(timeout=600)
+    finally:
+        if flight.poll() is None:
+            flight.kill()
+    assert flight.returncode == 0 and "verdict: PASS" in out, err[-3000:]
     assert list((work / "results" / "prop_blade").glob("*/summary.json")), "results go to ./results"
-    budgets = ["--no-mtes", "--mso-nodes", "1000", "--estimate-nodes", "1000"]  # counts: CPU, not data
-    analyze = _run([testbed, "analyze", "fixed_wing_uav", *budgets], work, env).stdout
-    assert "detectable faults" in analyze
-    lint = _run([testbed, "lint", "fixed_wing_uav"], work, env)
-    assert lint.returncode == 0
 
 
 def test_no_path_is_computed_from_the_source_layout() -> None:
