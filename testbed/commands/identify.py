@@ -4,8 +4,9 @@ The unit is the one ``testbed run`` builds for the scenario (its model, binding,
 parameter draw); its parameters are identified on the fault-free logs given
 (:func:`testbed.run.sequential.identify_unit`, after :func:`fdi.identify.identify`), with the
 scenario's ``fdi.parameter_error`` as the prior and its ``fdi.identify`` settings. Logs are
-tables indexed by time: ``flight.parquet`` from ``testbed fly --out``, or CSV/Parquet files
-with a time column ``t`` (or ``time``) [s] and one column per bound channel.
+tables indexed by time: ``flight.parquet`` from ``testbed fly --out`` (indexed by ``time_s``,
+the outputs' name for time), or CSV/Parquet files with a time column ``time_s``, ``t`` or
+``time`` [s] and one column per bound channel.
 """
 
 from __future__ import annotations
@@ -42,8 +43,13 @@ class TableLog:
         return list(self._columns)
 
 
+#: Names of a log's time column [s], the outputs' own (``time_s``) first.
+TIME_COLUMNS = ("time_s", "t", "time")
+
+
 def read_table_log(path: Path) -> TableLog:
-    """A CSV or Parquet flight log (time column ``t`` or ``time``, in seconds, increasing).
+    """A CSV or Parquet flight log (time column ``time_s``, ``t`` or ``time``, in seconds,
+    increasing).
 
     Raises
     ------
@@ -58,12 +64,13 @@ def read_table_log(path: Path) -> TableLog:
         df = pd.read_parquet(path) if path.suffix.lower() in (".parquet", ".pq") else pd.read_csv(path)
     except Exception as exc:  # pandas and pyarrow raise many kinds; all mean "not a table"
         raise ScenarioError(f"{path}: not a readable CSV or Parquet table ({type(exc).__name__})") from None
-    if df.index.name in ("t", "time"):
+    if df.index.name in TIME_COLUMNS:
         df = df.reset_index()
-    col = next((c for c in ("t", "time") if c in df.columns), None)
+    col = next((c for c in TIME_COLUMNS if c in df.columns), None)
     if col is None:
         raise ScenarioError(
-            f"{path}: no time column 't' or 'time' [s]{did_you_mean('time', [str(c) for c in df.columns])}"
+            f"{path}: no time column 'time_s', 't' or 'time' [s]"
+            f"{did_you_mean('time_s', [str(c) for c in df.columns])}"
         )
     t = np.asarray(df[col], dtype=float)
     if len(t) < 2 or not np.all(np.diff(t) > 0):
