@@ -68,3 +68,15 @@ def test_a_rate_that_is_not_a_positive_number_is_refused() -> None:
     for bad in (0, -1.0, float("nan"), float("inf"), "often"):
         with pytest.raises(TestbedError, match="false_alarms_per_hour"):
             _scenario(false_alarms_per_hour=bad)
+
+
+def test_the_sequential_summary_validates_against_the_shipped_schema(run) -> None:
+    import json
+
+    import jsonschema
+
+    from testbed.data import schema_path
+    from testbed.run import summary
+
+    schema = json.loads(schema_path("run-summary").read_text())
+    jsonschema.validate(summary(run), schema)
