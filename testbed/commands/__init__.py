@@ -14,6 +14,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "testbed.commands.fly",
     "testbed.commands.run",
     "testbed.commands.identify",
+    "testbed.commands.replay",
     "testbed.commands.plot",
     "testbed.commands.scenarios",
     "testbed.commands.campaign",
