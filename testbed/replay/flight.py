@@ -87,12 +87,12 @@ class Flight:
 
 def default_log_map(binding: ModelBinding) -> LogMap:
     """A log map for a binding without ``logs``: the truth aircraft's channel names as column
-    names and time in ``t`` [s] (what ``testbed run`` writes to ``timeseries.parquet``)."""
+    names and time in ``time_s`` [s] (what ``testbed run`` and ``testbed fly`` write)."""
     sig = {v: LogSignal(column=s.channel, unit=s.unit) for v, s in binding.signals.items()}
     return LogMap(
         formats={
-            "testbed_csv": LogFormat(time=LogTime("t", "s"), signals=sig, reader="csv"),
-            "testbed_parquet": LogFormat(time=LogTime("t", "s"), signals=sig, reader="parquet"),
+            "testbed_csv": LogFormat(time=LogTime("time_s", "s"), signals=sig, reader="csv"),
+            "testbed_parquet": LogFormat(time=LogTime("time_s", "s"), signals=sig, reader="parquet"),
         }
     )
 

@@ -6,9 +6,10 @@
   residual, equations and log columns that raised it, isolation, one entry per residual
   (threshold, band, alarms, why it was left out), and what structural analysis says these
   channels can show. The keys ``testbed plot`` reads are those of a run's summary.
-* ``timeseries.parquet``: the known signals on the replay grid, each residual ``r:<id>`` and
-  its alarm ``alarm:<id>``, ``hold:<var>`` and ``gap:<var>`` per channel, ``fault`` (the
-  ground truth, 1 from the onset); indexed by time [s].
+* ``timeseries.parquet``: the known signals on the replay grid, each residual ``<id>`` and
+  its alarm ``alarm_<id>``, ``hold_<var>`` and ``gap_<var>`` per channel, ``fault_active``
+  (the ground truth, on from the onset), booleans as booleans; indexed by ``time_s``; every
+  column carries its unit (:mod:`testbed.tables`), as a run's does.
 * ``residuals.png``: :func:`testbed.run.plotting.plot_run`.
 
 The folder is written under a temporary name and renamed when complete: a failed replay
@@ -27,6 +28,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from testbed.run.cache import current_umask
+from testbed.tables import frame_table, write_parquet
 
 from .run import ReplayResult
 
@@ -184,8 +188,29 @@ def summary(
     return out
 
 
+def timeseries_fields(result: ReplayResult) -> dict[str, tuple[str, str]]:
+    """Column -> (unit, description) of ``timeseries.parquet`` (units from the model)."""
+    from fdi.numeric import ResidualBank
+    from testbed.tables import NO_UNIT
+
+    units = result.unit.units
+    bank = result.unit.bank
+    res_units = bank.units if isinstance(bank, ResidualBank) else {}
+    out = {"time_s": ("s", "replay grid time")}
+    for v in result.flight.signals:
+        out[v] = (units.get(v) or "?", f"logged {v}, resampled onto the replay grid")
+    for name in result.residuals:
+        out[name] = (res_units.get(name) or "?", "residual")
+        out[f"alarm_{name}"] = (NO_UNIT, f"alarm of {name} after the temporal filter")
+    for v in result.flight.channels:
+        out[f"hold_{v}"] = (NO_UNIT, f"{v} held from an older sample")
+        out[f"gap_{v}"] = (NO_UNIT, f"{v} missing (a gap in the log)")
+    out["fault_active"] = (NO_UNIT, "the log's ground truth: on from the fault onset")
+    return out
+
+
 def timeseries(result: ReplayResult) -> Any:
-    """The replay's time series (module docstring) as a DataFrame indexed by time [s]."""
+    """The replay's time series (module docstring) as a DataFrame indexed by ``time_s``."""
     import pandas as pd
 
     fl = result.flight
@@ -194,15 +219,15 @@ def timeseries(result: ReplayResult) -> Any:
     for v, x in fl.signals.items():
         cols[v] = np.asarray(x)
     for name, r in result.residuals.items():
-        cols[f"r:{name}"] = np.asarray(r)[:n]
+        cols[name] = np.asarray(r)[:n]
     for name, a in result.alarms.items():
-        cols[f"alarm:{name}"] = np.asarray(a)[:n].astype(np.uint8)
+        cols[f"alarm_{name}"] = np.asarray(a)[:n].astype(bool)
     for v, ch in fl.channels.items():
-        cols[f"hold:{v}"] = ch.hold.astype(np.uint8)
-        cols[f"gap:{v}"] = ch.gap.astype(np.uint8)
+        cols[f"hold_{v}"] = np.asarray(ch.hold).astype(bool)
+        cols[f"gap_{v}"] = np.asarray(ch.gap).astype(bool)
     if fl.onset is not None:
-        cols["fault"] = (fl.time >= fl.onset).astype(np.uint8)
-    return pd.DataFrame(cols, index=pd.Index(fl.time, name="t"))
+        cols["fault_active"] = fl.time >= fl.onset
+    return pd.DataFrame(cols, index=pd.Index(fl.time, name="time_s"))
 
 
 def write_results(
@@ -224,13 +249,14 @@ def write_results(
         k += 1
         final = parent / f"{rid}-{k}"
     tmp = Path(tempfile.mkdtemp(dir=parent, prefix=f".{final.name}.", suffix=".tmp"))
+    os.chmod(tmp, 0o777 & ~current_umask())  # mkdtemp makes it private (0700): use the user's umask
     try:
         s = summary(result, structure=structure, failure=failure)
         (tmp / SUMMARY).write_text(json.dumps(s, indent=1, default=_json) + "\n", encoding="utf-8")
         (tmp / "timings.json").write_text(
             json.dumps({k: round(v, 3) for k, v in result.timings.items()}, indent=1) + "\n", encoding="utf-8"
         )
-        timeseries(result).to_parquet(tmp / TIMESERIES)
+        write_parquet(frame_table(timeseries(result), timeseries_fields(result)), tmp / TIMESERIES)
         if plot:
             from testbed.run.plotting import plot_run
 

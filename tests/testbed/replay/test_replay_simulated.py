@@ -40,7 +40,7 @@ fdi:
 
 
 def _csv(log, path: Path) -> Path:
-    cols = {"t": np.asarray(log.time)}
+    cols = {"time_s": np.asarray(log.time)}  # the testbed's own name for time
     for group in (log.sensors, log.inputs):
         cols.update({k: np.asarray(v) for k, v in group.items()})
     pd.DataFrame(cols).to_csv(path, index=False)
@@ -95,7 +95,14 @@ def test_cli_replay_of_simulated_logs(flown) -> None:
     assert s["status"] == "ok" and s["calibration"]["flights"] == 2
     assert (folder / "timeseries.parquet").is_file()
     ts = pd.read_parquet(folder / "timeseries.parquet")
-    assert any(c.startswith("r:") for c in ts.columns) and any(c.startswith("hold:") for c in ts.columns)
+    assert ts.index.name == "time_s" and not [c for c in ts.columns if ":" in c]
+    assert any(c.startswith("alarm_") for c in ts.columns) and any(c.startswith("hold_") for c in ts.columns)
+    assert all(ts[c].dtype == bool for c in ts.columns if c.startswith(("alarm_", "hold_", "gap_")))
+    from testbed.tables import units
+
+    u = units(folder / "timeseries.parquet")
+    assert all(u.values()) and u["time_s"] == "s", [c for c, x in u.items() if not x]
+    assert all(u[r["id"]] not in ("", "?") for r in s["residuals"] if r["id"] in u), u
     assert s["channels"]["not_logged"] == [] and s["bank"]["active"] > 0
     assert s["calibration"]["cached"] is False and list((out / ".calibration").glob("replay-*.json"))
     # the same logs again: the calibration comes from the cache, with the same thresholds
