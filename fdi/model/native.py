@@ -6,6 +6,7 @@
     description: Separately excited DC motor with a speed sensor.
     parameters:
       file: motor_params.yaml        # optional, relative to this file; nested groups are flattened
+      # resource: testbed.data.aircraft/skywalker2013/parameters.yaml   (a packaged file instead)
       values: {R: 1.0, L: 0.01}      # optional inline values, override the file
     variables:
       unknown:
@@ -61,7 +62,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from tqdm import tqdm
+from fdi.progress import progress_bar
 
 from ..errors import ExpressionError, ModelError, did_you_mean
 from ..yamlio import YamlDoc, check_mapping, expect_number, load_yaml, parse_yaml
@@ -220,8 +221,20 @@ def _derivatives(doc: YamlDoc, spec: Any, variables: dict[str, Variable]) -> dic
 
 
 def _parameters(doc: YamlDoc, spec: Any, base_dir: Path) -> dict[str, float]:
-    spec = check_mapping(doc, spec, ("parameters",), allowed=("file", "files", "values"), error=ModelError)
+    spec = check_mapping(
+        doc, spec, ("parameters",), allowed=("file", "files", "resource", "values"), error=ModelError
+    )
     values: dict[str, float] = {}
+    if "resource" in spec:  # a file shipped inside an installed package (fdi.resources)
+        from fdi.resources import resource_path
+
+        ref = spec["resource"]
+        if not isinstance(ref, str):
+            raise doc.fail(ModelError, ("parameters", "resource"), "expected 'package/relative/path'")
+        try:
+            values.update(load_parameter_file(resource_path(ref)))
+        except ModelError as exc:
+            raise doc.fail(ModelError, ("parameters", "resource"), str(exc)) from None
     files = spec.get("files") or ([spec["file"]] if "file" in spec else [])
     for _k, f in enumerate(files):
         if not isinstance(f, str):
@@ -296,7 +309,7 @@ def _model_name(doc: YamlDoc, data: dict) -> str:
 
 def _progress(progress: bool | None, total: int, desc: str) -> Any:
     """A bar on stderr while loading (None: only on a terminal, once a second has passed)."""
-    return tqdm(
+    return progress_bar(
         total=total,
         desc=desc[:60],
         unit=" eq",

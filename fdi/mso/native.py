@@ -28,7 +28,14 @@ import numpy as np
 from .mtes import CircuitSearch
 
 CFLAGS = ("-O2", "-fPIC", "-shared", "-std=gnu11")
-SOURCE = Path(__file__).with_name("_core.c")
+
+
+def source_file() -> Path:
+    """The C source of the core, shipped in the package (``fdi/mso/_core.c``)."""
+    from ..resources import package_dir
+
+    return package_dir("fdi", "mso") / "_core.c"
+
 
 VARIANTS = (1, 2, 3, 4)
 """Bitset widths (in 64-bit words) with a specialised build; wider structures use the generic one."""
@@ -56,7 +63,8 @@ def _compile(variant: int) -> tuple[ctypes.CDLL | None, str]:
     if cc is None:
         return None, "no C compiler on PATH: the Python reference search is used (same sets, slower)"
     flags = (*CFLAGS, f"-DFIXED_W={variant}")
-    source = SOURCE.read_text(encoding="utf-8")
+    source_path = source_file()
+    source = source_path.read_text(encoding="utf-8")
     key = hashlib.sha256((source + " ".join(flags) + cc).encode()).hexdigest()[:24]
     d = _cache_dir()
     so = d / f"mso_core_{key}.so"
@@ -66,7 +74,7 @@ def _compile(variant: int) -> tuple[ctypes.CDLL | None, str]:
             with tempfile.TemporaryDirectory(dir=d) as tmp:
                 out = Path(tmp) / "core.so"
                 proc = subprocess.run(
-                    [cc, *flags, "-o", str(out), str(SOURCE)], capture_output=True, text=True
+                    [cc, *flags, "-o", str(out), str(source_path)], capture_output=True, text=True
                 )
                 if proc.returncode != 0:
                     err = proc.stderr.strip()[-300:]

@@ -59,7 +59,9 @@ Log = Callable[[str], None]
 def campaign_code_version() -> str:
     """The pipeline's code version plus the campaign modules that shape a row."""
     h = hashlib.sha256(code_version().encode())
-    here = Path(__file__).resolve().parents[1]  # the testbed package
+    from fdi.resources import package_dir
+
+    here = package_dir("testbed")
     for name in ROW_MODULES:
         h.update((here / name).read_bytes())
     return h.hexdigest()[:16]
@@ -79,16 +81,16 @@ class CampaignResult:
     timings: dict[str, float] = field(default_factory=dict)  #: wall-clock seconds per phase
 
     def rows_frame(self) -> Any:
-        """The rows as a pandas DataFrame (sequences as JSON text)."""
-        import pandas as pd
+        """The rows as a pandas DataFrame (the columns of ``rows.parquet``)."""
+        from .rows import rows_table
 
-        return pd.DataFrame([r.to_record() for r in self.rows])
+        return rows_table(self.rows).to_pandas()
 
 
 def _bar(total: int, initial: int, desc: str, enabled: bool) -> Any:
-    from tqdm import tqdm
+    from fdi.progress import progress_bar
 
-    return tqdm(
+    return progress_bar(
         total=total,
         initial=initial,
         desc=desc,

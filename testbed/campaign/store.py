@@ -41,6 +41,7 @@ from testbed.config.campaign import Campaign, run_id
 from testbed.errors import CampaignError
 from testbed.run.cache import (
     Unusable,
+    current_umask,
     json_digest,
     note,
     read_checked_json,
@@ -298,6 +299,7 @@ class CampaignFolder:
             content["fingerprint"] = self._fingerprint
         content["sha256"] = json_digest(content)
         fd, tmp = tempfile.mkstemp(dir=self.runs, prefix=f".{rid}.", suffix=".tmp")
+        os.fchmod(fd, 0o666 & ~current_umask())  # mkstemp makes it private: use the user's umask
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as f:
                 json.dump(content, f, sort_keys=True)
@@ -323,27 +325,18 @@ class CampaignFolder:
     def merge(self, ids: Iterable[str]) -> Path:
         """Write ``rows.parquet`` and ``timings.csv`` from the stored runs of ``ids``."""
         import pandas as pd
-        import pyarrow as pa
-        import pyarrow.parquet as pq
+
+        from testbed.tables import write_parquet
+
+        from .rows import rows_table
 
         outcomes = self.outcomes(ids)
-        columns = list(Row.__dataclass_fields__)
-        table = (
-            pa.Table.from_pylist([o.row.to_record() for o in outcomes])
-            if outcomes
-            else pa.table({c: pa.array([], pa.null()) for c in columns})
-        )
         target = self.path / ROWS_FILE
-        tmp = self.path / f".{ROWS_FILE}.{os.getpid()}.tmp"
-        try:
-            pq.write_table(table.select(columns), tmp)
-            os.replace(tmp, target)
-        except BaseException:
-            tmp.unlink(missing_ok=True)
-            raise
+        write_parquet(rows_table([o.row for o in outcomes]), target)
         keys = sorted({k for o in outcomes for k in o.timing})
-        tdf = pd.DataFrame(
-            [{"run_id": o.row.run_id, **o.timing} for o in outcomes], columns=["run_id", *keys]
+        tdf = pd.DataFrame(  # wall-clock seconds: every time column ends in _s
+            [{"run_id": o.row.run_id, **{f"{k}_s": v for k, v in o.timing.items()}} for o in outcomes],
+            columns=["run_id", *(f"{k}_s" for k in keys)],
         )
         ttmp = self.path / f".{TIMINGS_FILE}.{os.getpid()}.tmp"
         tdf.to_csv(ttmp, index=False)

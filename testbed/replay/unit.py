@@ -23,7 +23,7 @@ from fdi.resgen import ResidualGenerator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash
 from testbed.config import ThresholdPolicy, bank_file
 from testbed.config.binding import ModelBinding, load_binding
-from testbed.config.scenario import MODELS_ROOT, packaged_models, resolve_model
+from testbed.config.scenario import packaged_models, resolve_model
 from testbed.errors import ScenarioError
 
 from .flight import Flight, log_map
@@ -167,7 +167,9 @@ def model_path(value: str) -> Path:
     """
     p = resolve_model(value, Path.cwd())
     if not p.is_file():
-        hint = f" (packaged models: {', '.join(packaged_models())})" if p.parent == MODELS_ROOT else ""
+        from fdi.resources import models_dir
+
+        hint = f" (packaged models: {', '.join(packaged_models())})" if p.parent == models_dir() else ""
         raise ScenarioError(f"--model: model file not found: {p}{hint}")
     return p.resolve()
 

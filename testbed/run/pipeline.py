@@ -137,6 +137,26 @@ def observed_signs(
     return out
 
 
+def with_eta(progress: Progress | None, flights: int) -> Progress | None:
+    """``progress`` with the remaining time appended to each calibration-flight line (the
+    mean time per flight so far times the flights left)."""
+    if progress is None:
+        return None
+    t0 = time.perf_counter()
+    done = 0
+
+    def report(message: str) -> None:
+        nonlocal done
+        if message.startswith("calibration flight "):
+            done += 1
+            left = flights - done
+            if left > 0:
+                message += f"; ETA {(time.perf_counter() - t0) / done * left:.0f} s"
+        progress(message)
+
+    return report
+
+
 def calibration_file(results: Path, key: str) -> Path:
     """The cache entry of calibration ``key``: named by the key alone (the content), so a
     renamed scenario, or another scenario with the same fault-free flight, reuses it."""
@@ -206,7 +226,7 @@ def calibration_for(
             for remark in out.notes:
                 progress(f"identification: warning: {remark}")
     banks = prebuild(fdi)
-    cal, first = calibrate(scenario, fdi, seeds, key=key, progress=progress)
+    cal, first = calibrate(scenario, fdi, seeds, key=key, progress=with_eta(progress, len(seeds)))
     if progress:
         for w in cal.sequential.get("warnings", ()):
             progress(f"calibration: warning: {w}")

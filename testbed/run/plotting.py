@@ -3,7 +3,8 @@
 The Sec. V-C propeller residual is drawn first and largest; below it the triggered
 residuals in order of their first alarm (or, in a silent run, those that came closest to
 their thresholds). Each panel shows the residual, its threshold band (calibrated mean +-
-J std), the settling window, the fault onset and the residual's first alarm.
+J std), the settling window, the fault onset and the residual's first alarm; each y axis
+carries the residual's unit (its residual equation's, from ``summary.json``).
 """
 
 from __future__ import annotations
@@ -65,7 +66,7 @@ def plot_run(result_dir: Path, path: Path | None = None) -> Path:
     )
     for k, (ax, name) in enumerate(zip(axes[:, 0], names, strict=True)):
         info = by_id[name]
-        r = df[f"r:{name}"].to_numpy()
+        r = df[name].to_numpy()
         lo, hi = info["band"]
         ax.plot(t, r, lw=0.9 if k else 1.1, color="tab:blue", label="residual")
         if lo is not None and hi is not None:
@@ -88,13 +89,14 @@ def plot_run(result_dir: Path, path: Path | None = None) -> Path:
         highlight = summary.get("highlight") or {}
         title = f"{name}" + (f" ({highlight['label']})" if name == highlight.get("residual") else "")
         ax.set_title(f"{title}  -  sensitive to {sens or 'no fault'}", fontsize=8, loc="left")
+        ax.set_ylabel(f"[{info.get('unit', '?')}]", fontsize=7)
         ax.grid(True, lw=0.3)
         ax.tick_params(labelsize=7)
         if k == 0:
             ax.legend(fontsize=7, loc="upper left", ncol=3)
     axes[-1, 0].set_xlabel("time [s]")
     faults = (
-        "; ".join(f"{f['kind']} on {f['target']} at {f['onset']:g} s" for f in summary["faults"])
+        "; ".join(f"{f['kind']} on {f['target']} at {f['onset_s']:g} s" for f in summary["faults"])
         or "fault-free"
     )
     det = summary.get("detection_time_s")

@@ -78,7 +78,7 @@ def test_the_papers_experiment(runs: dict[str, tuple[Path, dict]]) -> None:
         assert key in s
     assert {"candidates", "time_s"} <= set(s["isolation"])
     assert {"id", "threshold", "first_alarm_s", "sensitive_to"} <= set(s["residuals"][0])
-    assert {"id", "kind", "target", "onset"} <= set(s["faults"][0])
+    assert {"id", "kind", "target", "onset_s", "magnitude_unit"} <= set(s["faults"][0])
 
 
 @pytest.mark.parametrize("name", sorted(FAULTY))
@@ -123,11 +123,81 @@ def test_same_seed_same_summary_and_cached_calibration(
     assert summary(other)["seeds"] != json.loads((folder / "summary.json").read_text())["seeds"]
 
 
+def test_outputs_carry_units_and_validate_against_the_shipped_schema(
+    runs: dict[str, tuple[Path, dict]], tmp_path: Path
+) -> None:
+    import jsonschema
+    import pyarrow.parquet as pq
+
+    from testbed.data import schema_path
+
+    schema = json.loads(schema_path("run-summary").read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    for name, (folder, s) in runs.items():
+        jsonschema.validate(s, schema)
+        table = pq.read_table(folder / "timeseries.parquet")
+        units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in table.schema}
+        assert all(units.values()), [c for c, u in units.items() if not u]
+        assert not [c for c in table.column_names if ":" in c], name
+        assert units["time_s"] == "s" and units["n_m"] == "rev/s" and units["Pt_m"] == "Pa"
+        for r in s["residuals"]:  # every shipped residual has its equation's unit
+            assert units[r["id"]] == r["unit"] != "?", r["id"]
+            assert str(table.schema.field(f"alarm_{r['id']}").type) == "bool"
+        for f in s["faults"]:
+            assert str(table.schema.field(f"{f['id']}_active").type) == "bool"
+            assert units[f"{f['id']}_value"] == f["magnitude_unit"]
+    units = {r["id"]: r["unit"] for r in runs["prop_blade"][1]["residuals"]}
+    assert units["r_s22_18"] == "rev/s"  # the propeller speed residual (s22: n_m = n_p)
+    bad = dict(runs["prop_blade"][1], schema_version=1)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(bad, schema)
+    mode = (runs["prop_blade"][0]).stat().st_mode & 0o777
+    assert mode == 0o777 & ~_umask(), oct(mode)  # the user's umask, not mkdtemp's 0700
+
+
+def test_run_json_by_name(
+    runs: dict[str, tuple[Path, dict]], results_root: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """`testbed run prop_blade --json`: the shipped scenario by name, summary.json on stdout
+    (the calibration is the session's cached one)."""
+    capsys.readouterr()
+    assert main(["run", "prop_blade", "--out", str(results_root), "--json", "--no-plot", "--quiet"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["summary"] == runs["prop_blade"][1]
+    assert json.loads((Path(out["folder"]) / "summary.json").read_text()) == out["summary"]
+
+
+def test_the_readme_shows_what_run_prints(runs: dict[str, tuple[Path, dict]]) -> None:
+    """The README's sample of `testbed run prop_blade` is this code's output, not a memory."""
+    from testbed.run import human_summary
+
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    block = readme.split("What `testbed run prop_blade` prints", 1)[1].split("```\n", 1)[1].split("```", 1)[0]
+    assert block == human_summary(runs["prop_blade"][1]) + "\nresults: results/prop_blade/<run-id>\n"
+
+
+def _umask() -> int:
+    from testbed.run.cache import current_umask
+
+    return current_umask()
+
+
 def test_plot_command_redraws(runs: dict[str, tuple[Path, dict]], tmp_path: Path) -> None:
     folder, _ = runs["prop_blade"]
     out = tmp_path / "again.png"
     assert main(["plot", str(folder), "--out", str(out)]) == 0
     assert out.stat().st_size > 10_000
+
+
+def test_every_axis_of_residuals_png_names_its_unit(
+    runs: dict[str, tuple[Path, dict]], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from testbed.run.plotting import plot_run
+    from tests.plots import saved_figures
+
+    with saved_figures(monkeypatch) as seen:
+        plot_run(runs["prop_blade"][0], tmp_path / "residuals.png")
+    assert seen == {"residuals.png": []}
 
 
 DIVERGING = """
@@ -151,6 +221,11 @@ def test_a_diverging_run_writes_its_reason_and_exits_non_zero(
     assert s["divergence"]["reason"].startswith("flight diverged")
     assert s["divergence"]["time_s"] > 16.0
     assert not s["verdict"]["pass"]
+    import jsonschema
+
+    from testbed.data import schema_path
+
+    jsonschema.validate(s, json.loads(schema_path("run-summary").read_text()))  # the diverged layout too
     assert "diverged" in capsys.readouterr().out
 
 
