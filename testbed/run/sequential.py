@@ -240,7 +240,8 @@ def calibrate_sequential(
         if by_length < cfg.stationarity_limit
         else f"the stationarity limit {cfg.stationarity_limit:g}"
     )
-    for _ in range(4):
+    # each pass excludes at least one residual, so it ends within len(names) + 1 passes
+    for _ in range(len(fdi.names) + 1):
         tracker = calibrate_tracker(fr, biases, exclude=list(excluded), **kw)
         for n in fdi.names:
             if n not in excluded and n not in tracker.residuals:
@@ -261,7 +262,7 @@ def calibrate_sequential(
             )
     else:
         raise SimulationError(
-            "sequential calibration: residuals kept drifting after four passes of the stationarity rule"
+            "sequential calibration: residuals kept drifting after every pass of the stationarity rule"
         )
     if not cfg.whiten:
         tracker = replace(tracker, ar={})
