@@ -25,10 +25,9 @@ from dataclasses import dataclass
 from itertools import chain
 from typing import Any, Literal
 
-from tqdm import tqdm
-
 from ..errors import AnalysisError
 from ..model.structural import StructuralModel
+from ..progress import progress_bar
 from .closure import closure_msos
 from .engine import PSOEngine
 from .estimate import CountEstimate, MSOCountEstimate, estimate_circuit_count
@@ -53,7 +52,7 @@ PRECISION = 0.05
 
 
 def _progress(enabled: bool, desc: str) -> Any:
-    return tqdm(desc=desc, unit=" sets", delay=2.0, disable=not enabled, leave=False)
+    return progress_bar(desc=desc, unit=" sets", delay=2.0, disable=not enabled, leave=False)
 
 
 def _fault_rows(model: StructuralModel) -> frozenset[int]:

@@ -20,12 +20,12 @@ from typing import Any
 
 import numpy as np
 from scipy.optimize import Bounds, LinearConstraint, milp
-from tqdm import tqdm
 
 from ..diagnosability import Causality, Isolability, detectability, fault_signature_matrix, isolability
 from ..errors import AnalysisError
 from ..model.structural import StructuralModel
 from ..mso.smallest import SmallestMSOSearch
+from ..progress import progress_bar
 from .generator import ResidualGenerator, residual_generators
 
 _RANK = {"triangular": 0, "algebraic-loop": 1, "dae-not-semi-explicit": 2}
@@ -125,12 +125,14 @@ def set_cover(
     target: np.ndarray,
     *,
     exact_limit: int = 4000,
-    time_limit: float = 30.0,
+    node_limit: int = 20_000,
     forced: Iterable[int] = (),
 ) -> list[int]:
     """Smallest set of rows of ``fsm`` keeping every detection and separation the rows allow.
 
-    ``forced`` rows are always chosen; the others are added to them.
+    ``forced`` rows are always chosen; the others are added to them. The ILP is bounded by
+    ``node_limit`` branch-and-bound nodes (deterministic, unlike a time limit): at the bound
+    its best cover so far is used, else the greedy cover.
     """
     n = fsm.shape[0]
     forced = sorted(set(forced))
@@ -146,7 +148,7 @@ def set_cover(
             constraints=LinearConstraint(a, lb=np.ones(len(reqs)), ub=np.inf),
             integrality=np.ones(n),
             bounds=Bounds(lb, 1),
-            options={"time_limit": time_limit, "disp": False},
+            options={"node_limit": node_limit, "disp": False},
         )
         if res.x is not None:
             return sorted(int(k) for k in np.nonzero(np.round(res.x))[0])
@@ -167,7 +169,7 @@ def select_residual_generators(
     msos: Iterable[Iterable[str]] | None = None,
     *,
     causality: Causality = "int",
-    budget_s: float = 120.0,
+    budget_s: float | None = None,
     reject: Callable[[ResidualGenerator], bool] | None = None,
     progress: bool = False,
     exclude_equations: Iterable[str] = (),
@@ -185,8 +187,12 @@ def select_residual_generators(
     causality : {"int", "mixed", "der"}
         Causality of the structural target isolability (integral by default: the one valid
         generators can reach).
-    budget_s : float
-        Time budget of the fault-driven search.
+    budget_s : float, optional
+        Wall-clock budget of the fault-driven search in seconds: requirements still open when
+        it is spent are reported in ``unresolved_pairs``, so the answer then depends on the
+        machine's speed. None (the default): no clock; the search is bounded by
+        ``max_rounds`` and by the branch-and-bound node bound of each ILP, and gives the same
+        bank on every machine.
     reject : callable, optional
         Return True to discard a generator (e.g. a residual that is identically zero); its MSO
         is then cut from the search and the next smallest is tried.
@@ -249,7 +255,7 @@ def select_residual_generators(
             (i, j) for i in range(len(faults)) for j in range(len(faults)) if i != j and target.isolable[i, j]
         ]
         failed: dict[tuple[int, int], str] = {}
-        bar = tqdm(desc="fault-driven search", unit=" ILP", delay=2.0, disable=not progress, leave=False)
+        bar = progress_bar(desc="fault-driven search", unit=" ILP", delay=2.0, disable=not progress, leave=False)
         for round_no in range(max_rounds):
             pending: list[tuple[str, ...]] = []
             pending_gens: dict[tuple[str, ...], list[ResidualGenerator]] = {}
@@ -262,7 +268,7 @@ def select_residual_generators(
                     if mat.size and ((mat[:, i] & ~mat[:, j]).any() if j >= 0 else mat[:, i].any()):
                         break
                 else:
-                    if time.perf_counter() - t0 > budget_s:
+                    if budget_s is not None and time.perf_counter() - t0 > budget_s:
                         unresolved.append((faults[i], faults[j] if j >= 0 else ""))
                         continue
                     solves += 1

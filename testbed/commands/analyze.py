@@ -213,7 +213,6 @@ PLACEMENT_LIMIT = 20
 
 def _sensor_placement(args: argparse.Namespace) -> int:
     """``--sensor-placement``: structural and realizable placement for both goals."""
-    from pathlib import Path
 
     from fdi.errors import AnalysisError
     from fdi.model import load_model
@@ -225,13 +224,15 @@ def _sensor_placement(args: argparse.Namespace) -> int:
     causality = args.causality or "mixed"
     if causality == "der":
         raise AnalysisError("sensor placement works in mixed or int causality (--causality mixed|int)")
+    from fdi.resources import model_path
+
     model = load_model(args.model)
     source = "every unknown, cost 1"
     cands = None
     if args.candidates:
         cands, source = load_sensor_candidates(args.candidates, model), str(args.candidates)
-    elif Path(args.model).suffix in (".yaml", ".yml"):
-        cands = load_sensor_candidates(args.model, model) or None
+    elif model_path(args.model).suffix in (".yaml", ".yml"):  # a packaged model by name too
+        cands = load_sensor_candidates(model_path(args.model), model) or None
         source = f"{args.model}: sensor_candidates" if cands else source
     cands = sensor_candidates(model, cands)
     oracle = PlacementOracle(model, cands)

@@ -126,11 +126,13 @@ def calibration_key(
 
 
 def _replay_code() -> str:
+    from fdi.resources import package_dir
+
     h = hashlib.sha256()
-    for p in sorted(Path(__file__).parent.glob("*.py")):
+    for p in sorted(package_dir("testbed.replay").glob("*.py")):
         h.update(p.name.encode())
         h.update(p.read_bytes())
-    h.update((Path(__file__).parents[2] / "fdi" / "identify.py").read_bytes())
+    h.update((package_dir("fdi") / "identify.py").read_bytes())
     return h.hexdigest()[:16]
 
 

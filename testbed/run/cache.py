@@ -27,19 +27,18 @@ from fdi.model import StructuralModel
 from fdi.resgen import ResidualGenerator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash, write_bank_spec
 
-ROOT = Path(__file__).resolve().parents[2]
-#: Sources whose change invalidates every calibration.
+#: Sources whose change invalidates every calibration: (installed package, glob inside it).
 CODE_GLOBS = (
-    "testbed/truth/**/*.py",
-    "testbed/run/calibration.py",
-    "testbed/run/detection.py",
-    "testbed/run/bank.py",
-    "testbed/run/sensitivity.py",
-    "testbed/run/estimation.py",
-    "fdi/fault_estimation.py",
-    "fdi/numeric/**/*.py",
-    "aircraft/**/*.xml",
-    "aircraft/**/*.yaml",
+    ("testbed", "truth/**/*.py"),
+    ("testbed", "run/calibration.py"),
+    ("testbed", "run/detection.py"),
+    ("testbed", "run/bank.py"),
+    ("testbed", "run/sensitivity.py"),
+    ("testbed", "run/estimation.py"),
+    ("fdi", "fault_estimation.py"),
+    ("fdi", "numeric/**/*.py"),
+    ("testbed.data.aircraft", "**/*.xml"),
+    ("testbed.data.aircraft", "**/*.yaml"),
 )
 
 
@@ -50,13 +49,23 @@ def code_version() -> str:
     from testbed import __version__
 
     h = hashlib.sha256(__version__.encode())
-    for pattern in CODE_GLOBS:
-        for p in sorted(ROOT.glob(pattern)):
+    from fdi.resources import package_dir
+
+    for package, pattern in CODE_GLOBS:
+        root = package_dir(package)
+        for p in sorted(root.glob(pattern)):
             if "__pycache__" in p.parts:
                 continue
-            h.update(str(p.relative_to(ROOT)).encode())
+            h.update(f"{package}/{p.relative_to(root).as_posix()}".encode())
             h.update(p.read_bytes())
     return h.hexdigest()[:16]
+
+
+def current_umask() -> int:
+    """The process's file-mode creation mask (``mkstemp``/``mkdtemp`` ignore it: 0600/0700)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
 
 
 def cache_dir(results: Path) -> Path:
@@ -143,6 +152,7 @@ def write_json_atomic(path: Path, data: Any) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~current_umask())
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             json.dump(data, f, indent=1, sort_keys=True)
             f.write("\n")

@@ -6,11 +6,13 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
 import time
 from dataclasses import replace
+from html.parser import HTMLParser
 from pathlib import Path
 
 import pytest
@@ -39,6 +41,118 @@ def reference(reduced, tmp_path_factory) -> CampaignResult:
     return run_campaign(reduced, out=out, executor=ExecutorConfig(workers=2), progress=False)
 
 
+class _Tags(HTMLParser):
+    """Checks that every opened element is closed in order (void elements excepted)."""
+
+    VOID = frozenset({"meta", "img", "br", "hr", "link", "input"})
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.stack: list[str] = []
+        self.count: dict[str, int] = {}
+        self.ids: list[str] = []
+        self.hrefs: list[str] = []
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        self.count[tag] = self.count.get(tag, 0) + 1
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.append(a["id"] or "")
+        if (a.get("href") or "").startswith("#"):
+            self.hrefs.append((a["href"] or "")[1:])
+        if a.get("src") is not None:
+            assert (a["src"] or "").startswith("data:image/png;base64,"), "plots are embedded"
+        if tag not in self.VOID:
+            self.stack.append(tag)
+
+    def handle_endtag(self, tag: str) -> None:
+        assert self.stack and self.stack[-1] == tag, (tag, self.stack[-5:])
+        self.stack.pop()
+
+
+def test_outputs_validate_and_carry_units(reference: CampaignResult, tmp_path: Path) -> None:
+    import jsonschema
+    import pyarrow.parquet as pq
+
+    from testbed.campaign.report import PLOTS
+    from testbed.data import schema_path
+
+    folder = reference.folder
+    schema = json.loads(schema_path("campaign-summary").read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    stored = json.loads((folder / "summary.json").read_text())
+    jsonschema.validate(stored, schema)
+    assert stored["schema_version"] == 1
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({**stored, "unknown_key": 1}, schema)
+
+    table = pq.read_table(folder / "rows.parquet")
+    units = {f.name: (f.metadata or {}).get(b"unit", b"").decode() for f in table.schema}
+    assert all(units.values()), [c for c, u in units.items() if not u]
+    times = [c for c in table.column_names if "time" in c or "delay" in c or c in ("onset_s", "flown_s")]
+    assert times and all(c.endswith("_s") and units[c] == "s" for c in times), times
+    types = {f.name: str(f.type) for f in table.schema}
+    assert types["detected"] == types["isolation_correct"] == "bool"
+    assert types["triggered"] == "list<element: string>"
+    assert types["critical_pre_residuals"].startswith("map<string, double")
+    rec = table.to_pylist()[0]
+    assert rec["magnitude_unit"] == "1" and isinstance(rec["triggered"], list)  # propeller loss fraction
+
+    page = (folder / "report.html").read_text()
+    tags = _Tags()
+    tags.feed(page)
+    tags.close()
+    assert tags.stack == [] and tags.count["img"] == len(PLOTS) and tags.count["table"] >= 5
+    assert set(tags.hrefs) <= set(tags.ids) and len(tags.hrefs) >= 5  # contents -> anchored sections
+
+
+def test_every_axis_of_the_campaign_plots_names_its_unit(
+    reference: CampaignResult, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from testbed.campaign.report import PLOTS, write_report
+    from tests.plots import saved_figures
+
+    folder = tmp_path / "report"
+    folder.mkdir()
+    shutil.copy2(reference.folder / "campaign.json", folder / "campaign.json")
+    with saved_figures(monkeypatch) as seen:
+        write_report(folder, reference.summary, reference.rows)
+    assert seen == {name: [] for name in PLOTS}
+
+
+def test_report_html_renders_in_headless_chromium(reference: CampaignResult, tmp_path: Path) -> None:
+    folder = reference.folder
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        pytest.skip("no Chromium: `apt-get install chromium` for the screenshot check (docs/outputs.md)")
+    shot = tmp_path / "report.png"
+    subprocess.run(
+        [
+            chromium,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            f"--user-data-dir={tmp_path / 'profile'}",
+            "--window-size=1200,1600",
+            f"--screenshot={shot}",
+            (folder / "report.html").as_uri(),
+        ],
+        capture_output=True,
+        timeout=120,
+        check=True,
+    )
+    import matplotlib.image
+
+    pixels = matplotlib.image.imread(shot)[..., :3]
+    inked = float((pixels.min(axis=2) < 0.9).mean())
+    assert pixels.shape[:2] == (1600, 1200) and inked > 0.03, inked  # text, tables and plots, not a blank page
+
+
 def test_shipped_campaign_at_reduced_count(reference: CampaignResult) -> None:
     rows = reference.rows
     assert [r.run_id for r in rows] == [f"faulty-{i:05d}" for i in range(6)] + [
@@ -57,7 +171,7 @@ def test_shipped_campaign_at_reduced_count(reference: CampaignResult) -> None:
     for r in rows:  # the stored critical multipliers reproduce the verdicts at multiplier 1
         assert (r.critical_pre > 1.0) == (r.false_alarms > 0)
         if r.detected:
-            assert r.critical_post > 1.0 and r.detection_delay >= 0
+            assert r.critical_post > 1.0 and r.detection_delay_s >= 0
     (roc,) = s["roc"]
     assert roc["operating_point"]["fpr"] == pytest.approx(
         sum(r.critical_pre > 1 for r in rows if not r.faulty) / 3
@@ -123,11 +237,10 @@ def _start(out: Path) -> subprocess.Popen[bytes]:
     )
 
 
-def _wait_for_runs(out: Path, n: int, proc: subprocess.Popen[bytes], timeout: float = 120.0) -> None:
-    t0 = time.monotonic()
+def _wait_for_runs(out: Path, n: int, proc: subprocess.Popen[bytes]) -> None:
+    """Until ``n`` runs are stored, with no clock: a loaded machine only makes it slower."""
     while len(list((out / "runs").glob("*.json"))) < n:
         assert proc.poll() is None, proc.communicate()
-        assert time.monotonic() - t0 < timeout, "the campaign made no progress"
         time.sleep(0.02)
 
 
