@@ -239,8 +239,12 @@ def plot_estimates(rows: Sequence[Row], path: Path) -> Path:
             lo, hi = min(x + y), max(x + y)
             ax.plot([lo, hi], [lo, hi], "k--", lw=0.8, label="estimate = injected")
             ax.legend(fontsize=7, loc="upper left")
-        ax.set_xlabel("injected magnitude")
-        ax.set_ylabel("estimated magnitude")
+        from .rows import magnitude_unit
+
+        kind, _, target = fam.partition(":")
+        unit = magnitude_unit(kind, target) or "?"
+        ax.set_xlabel(f"injected magnitude [{unit}]")
+        ax.set_ylabel(f"estimated magnitude [{unit}]")
         ax.set_title(f"{fam}: {len(sel)}/{detected} detected runs estimated as injected", fontsize=9)
         ax.grid(True, lw=0.3)
     return _save(fig, path)
