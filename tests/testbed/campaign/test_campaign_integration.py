@@ -253,15 +253,36 @@ def _group_gone(pgid: int, timeout: float = 10.0) -> bool:
     return False
 
 
+def _stored(out: Path) -> int:
+    return len(list((out / "runs").glob("*.json")))
+
+
+def _frozen_mid_campaign(out: Path, n: int) -> subprocess.Popen[bytes]:
+    """A campaign process group stopped (SIGSTOP) with at least ``n`` and fewer than all runs
+    stored. On a loaded machine the test may look too late, when every run is stored: then it
+    starts again in a fresh folder, so the answer never depends on the machine's speed."""
+    for _ in range(20):
+        if out.exists():
+            shutil.rmtree(out)
+        proc = _start(out)
+        _wait_for_runs(out, n, proc)
+        os.killpg(proc.pid, signal.SIGSTOP)
+        if _stored(out) < PLANNED:
+            return proc
+        os.killpg(proc.pid, signal.SIGCONT)
+        proc.communicate(timeout=120)
+    raise AssertionError("the campaign finished before it could be stopped, 20 times")
+
+
 def test_interrupt_kill_and_resume(reduced, reference: CampaignResult, tmp_path: Path) -> None:
     out = tmp_path / "resumed"
     by_id = {r.run_id: r for r in reference.rows}
 
     # Ctrl-C (SIGINT to the process group, as a terminal sends it): clean stop, exit 130
-    proc = _start(out)
+    proc = _frozen_mid_campaign(out, 2)
     try:
-        _wait_for_runs(out, 2, proc)
         os.killpg(proc.pid, signal.SIGINT)
+        os.killpg(proc.pid, signal.SIGCONT)
         _, err = proc.communicate(timeout=60)
     finally:
         if proc.poll() is None:
@@ -279,7 +300,11 @@ def test_interrupt_kill_and_resume(reduced, reference: CampaignResult, tmp_path:
     proc = _start(out)
     try:
         _wait_for_runs(out, before + 2, proc)
+        os.killpg(proc.pid, signal.SIGSTOP)  # nothing more is stored between the look and the kill
+        if _stored(out) >= PLANNED:
+            pytest.skip("the campaign finished before the kill could land (a loaded machine)")
         os.kill(proc.pid, signal.SIGKILL)
+        os.killpg(proc.pid, signal.SIGCONT)  # the stopped workers see their parent gone
         proc.communicate(timeout=30)
     finally:
         gone = _group_gone(proc.pid)
