@@ -227,11 +227,22 @@ def _calibration(folder: Path) -> dict:
     return d
 
 
+def _default_sigint() -> None:
+    # a test suite started in the background (`cmd &`, nohup) ignores SIGINT, and an ignored
+    # signal stays ignored across exec: Python would then never raise KeyboardInterrupt
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(out: Path) -> subprocess.Popen[bytes]:
     cmd = [sys.executable, "-m", "testbed.cli", "campaign", str(SHIPPED), *CLI_REDUCED]
     cmd += ["--workers", "1", "--out", str(out), "--quiet", "--no-report"]
     return subprocess.Popen(
-        cmd, cwd=ROOT, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE
+        cmd,
+        cwd=ROOT,
+        start_new_session=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        preexec_fn=_default_sigint,
     )
 
 
