@@ -14,7 +14,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 from pathlib import Path
 from typing import Any
 
@@ -119,6 +118,7 @@ def _check_channels(log: TableLog, fdi: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from testbed.config import Identify, load_scenario
     from testbed.run.bank import build_fdi, seed_streams
+    from testbed.run.cache import write_json_atomic
     from testbed.run.sequential import identify_unit
 
     scenario = load_scenario(args.scenario)
@@ -134,14 +134,11 @@ def run(args: argparse.Namespace) -> int:
         _check_channels(log, fdi)
     cfg = scenario.fdi.identify or Identify()
     _, out = identify_unit(fdi, fit, scenario, cfg, held_out=held)
-    report = {"scenario": str(args.scenario), "logs": [str(p) for p in args.logs], **out.to_dict()}
+    report = _finite({"scenario": str(args.scenario), "logs": [str(p) for p in args.logs], **out.to_dict()})
     if args.out is not None:
-        args.out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = args.out.with_name(f".{args.out.name}.tmp{os.getpid()}")
-        tmp.write_text(json.dumps(_finite(report), indent=1, allow_nan=False) + "\n", encoding="utf-8")
-        os.replace(tmp, args.out)
+        write_json_atomic(args.out, report)
     if args.json:
-        print(json.dumps(_finite(report), indent=1, allow_nan=False))
+        print(json.dumps(report, indent=1, allow_nan=False))
         return 0
     print(
         f"identification of {scenario.name}'s FDI unit on {len(fit)} log(s): cost {out.cost_before:.6g} -> {out.cost_after:.6g}"
