@@ -8,10 +8,10 @@ Each hypothesis ``h`` is one scalar fault parameter ``theta`` entering the bank
 * ``bias``: the measured signals carry ``theta``; the bank sees ``y - theta`` from ``onset``;
 * ``gain``: the measured signals are ``(1 + theta)`` times the truth; the bank sees
   ``y / (1 + theta)`` from ``onset``;
-* ``scale``: bank parameters are ``p (1 + sign theta)`` (``sign = -1``: a loss fraction, such
-  as blade damage on C_T and C_P; ``+1``: a relative increase, such as a winding resistance).
-  The compiled kernel takes its parameters per run, so they change over the whole evaluated
-  stretch; only the fit window counts;
+* ``scale``: bank parameters are ``p (1 + sign theta)`` from ``onset`` (``sign = -1``: a loss
+  fraction, such as blade damage on C_T and C_P; ``+1``: a relative increase, such as a
+  winding resistance), the generators' states carried over, so the hypothesis shows the
+  transient a fault that starts there excites (``ResidualBank.run(changes_from=...)``);
 * ``constant``: an input stuck at ``theta`` from ``onset`` (a jammed surface).
 
 With residual ``i`` tared by its mean ``c_i`` over a reference window before ``onset`` (the
@@ -371,6 +371,9 @@ class FaultFit:
         before the onset too.
     correlation
         The residuals' noise correlation; without it they count as independent.
+    changes
+        Bank parameters that take these values from ``onset`` in the data (a parameter fault
+        emulated in the bank rather than in the signals); hypotheses act on top of them.
     """
 
     def __init__(
@@ -387,8 +390,10 @@ class FaultFit:
         decimate: int = 5,
         tare: Mapping[str, np.ndarray] | None = None,
         correlation: ResidualCorrelation | None = None,
+        changes: Mapping[str, float] | None = None,
     ) -> None:
         t = np.asarray(time, dtype=float)
+        self.changes = dict(changes or {})
         start, end = window
         if not (start < end):
             raise AnalysisError(f"fault estimation: empty window [{start}, {end}]")
@@ -437,9 +442,12 @@ class FaultFit:
         k0 = int(np.argmax(self.after)) if self.after.any() else len(self.time) - 1
         self.k0 = k0
 
-    def _raw(self, bank: Any, signals: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+    def _raw(
+        self, bank: Any, signals: Mapping[str, np.ndarray], changes: Mapping[str, float] | None = None
+    ) -> dict[str, np.ndarray]:
         self.evaluations += 1
-        res = bank.run(self.time, signals)
+        changes = {**self.changes, **(changes or {})}
+        res = bank.run(self.time, signals, changes_from=(self.onset, changes) if changes else None)
         return {n: np.asarray(res.residuals[n], dtype=float) for n in bank.names}
 
     def vector(self, raw: Mapping[str, np.ndarray]) -> np.ndarray:
@@ -455,10 +463,11 @@ class FaultFit:
     def evaluate(self, model: FaultModel, targets: tuple[str, ...], theta: float) -> np.ndarray:
         """The weighted residual vector with ``model``'s parameter at ``theta``; samples the
         hypothesis makes non-finite keep their fault-free value (no credit for them)."""
-        bank, sig = self.bank, self.signals
+        sig, changes = self.signals, None
         if model.kind == "scale":
             factor = 1.0 + model.sign * theta
-            bank = bank.with_parameters({p: bank.parameters[p] * factor for p in targets})
+            now = {**self.bank.parameters, **self.changes}
+            changes = {p: now[p] * factor for p in targets}
         else:
             sig = dict(sig)
             for v in targets:
@@ -469,7 +478,7 @@ class FaultFit:
                     sig[v] = np.where(self.after, x / (1.0 + theta), x)
                 else:
                     sig[v] = np.where(self.after, theta, x)
-        e = self.vector(self._raw(bank, sig))
+        e = self.vector(self._raw(self.bank, sig, changes))
         return np.where(np.isfinite(e), e, self.base)
 
     def inflation(self, d: np.ndarray) -> float:

@@ -74,7 +74,9 @@ sensors:
 #   jam: the input variable whose surface sticks at the start of detection.
 # estimate: the fault parameter isolation fits after an alarm (testbed.run.estimation), in the
 # unit of the truth fault's magnitude: FDI parameters scaled by 1 - x (effect: loss) or 1 + x
-# (effect: increase), or an input stuck at the constant x; size is its typical size.
+# (effect: increase), or an input stuck at the constant x; size is its typical size; reference:
+# the magnitude of a fault of the first kind in faults flown in the truth model to calibrate
+# the margin level (what the FDI model does not reproduce of a real fault).
 # one_way: the fault has a single physical sign (damage lowers C_T and C_P, a winding
 # resistance rises); biases and jams may have either sign.
 components:
@@ -83,13 +85,13 @@ components:
     equations: [c93, c95]
     faults: {propeller_damage: [propeller]}
     emulate: {parameters: {"C_T_*": 1.25, "C_P_*": 1.25}, one_way: true}   # 1 / (1 - 0.2): 20 % damage
-    estimate: {label: blade damage, parameters: ["C_T_*", "C_P_*"], effect: loss, size: 0.1, range: [-0.5, 0.95]}
+    estimate: {label: blade damage, parameters: ["C_T_*", "C_P_*"], effect: loss, size: 0.1, range: [-0.5, 0.95], reference: 0.3}
   motor:
     # E_i = V_mot - I_mot R_m
     equations: [c99]
     faults: {motor_resistance: [motor]}
     emulate: {parameters: {R_m: 0.5}, one_way: true}                       # the winding resistance doubled
-    estimate: {label: winding resistance increase, parameters: [R_m], effect: increase, size: 0.5, range: [-0.9, 20.0]}
+    estimate: {label: winding resistance increase, parameters: [R_m], effect: increase, size: 0.5, range: [-0.9, 20.0], reference: 1.0}
   battery/ESC:
     # V_mot = delta_t (V_bat - delta_t I_mot (R_bat + R_s)); V_bat is unknown, so c103 is
     # structurally undetectable (the paper's result)

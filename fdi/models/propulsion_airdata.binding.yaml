@@ -27,12 +27,12 @@ components:
     equations: [cp_polynomial]
     faults: {propeller_damage: [propeller]}
     emulate: {parameters: {"C_P_*": 1.25}, one_way: true}   # C_P / (1 - 0.2): 20 % blade damage
-    estimate: {label: blade damage, parameters: ["C_P_*"], effect: loss, size: 0.1, range: [-0.5, 0.95]}
+    estimate: {label: blade damage, parameters: ["C_P_*"], effect: loss, size: 0.1, range: [-0.5, 0.95], reference: 0.3}
   motor:
     equations: [winding_drop]
     faults: {motor_resistance: [motor]}
     emulate: {parameters: {R_m: 0.5}, one_way: true}       # the winding resistance doubled
-    estimate: {label: winding resistance increase, parameters: [R_m], effect: increase, size: 0.5, range: [-0.9, 20.0]}
+    estimate: {label: winding resistance increase, parameters: [R_m], effect: increase, size: 0.5, range: [-0.9, 20.0], reference: 1.0}
 
 groups:
   propeller: propeller

@@ -273,16 +273,43 @@ class ResidualBank:
         return t, arrays
 
     def run(
-        self, time: np.ndarray, signals: Mapping[str, np.ndarray], *, backend: Backend | None = None
+        self,
+        time: np.ndarray,
+        signals: Mapping[str, np.ndarray],
+        *,
+        backend: Backend | None = None,
+        changes_from: tuple[float, Mapping[str, float]] | None = None,
     ) -> BankResult:
-        """Evaluate every residual over a whole log (batch mode)."""
+        """Evaluate every residual over a whole log (batch mode).
+
+        Parameters
+        ----------
+        time, signals
+            The log's time [s] and the bank's known signals on it.
+        backend
+            ``"c"`` or ``"python"``; default the bank's own.
+        changes_from
+            ``(t_c, changes)``: from the first sample at or after ``t_c`` the parameters in
+            ``changes`` take their new values, every state carried over (a parameter fault
+            that starts during the flight, as fault estimation and emulation need).
+        """
         t, arrays = self._check(time, signals)
         use = backend or self.backend
         if use == "c" and self._c is None:
             raise SolverError("the C backend is not available")
-        engine = self._c if use == "c" else self._python
         t0 = _time.perf_counter()
-        res, flags = engine.run(t, arrays)
+        if changes_from is None:
+            engine = self._c if use == "c" else self._python
+            res, flags = engine.run(t, arrays)
+        else:
+            t_c, changes = changes_from
+            later = self.with_parameters(changes)
+            k = int(np.searchsorted(t, float(t_c), side="left"))
+            if use == "c":
+                assert self._c is not None and later._c is not None
+                res, flags = self._c.run(t, arrays, switch=(k, later._c.params))
+            else:
+                res, flags = self._python.run_switched(t, arrays, k, later.parameters)
         dt = _time.perf_counter() - t0
         duration = float(t[-1] - t[0]) if len(t) > 1 else 0.0
         return BankResult(

@@ -299,7 +299,11 @@ class CBank:
         self.lib.bank_init(buf, self.x0.ctypes.data_as(ctypes.POINTER(ctypes.c_double)))
         return buf
 
-    def run(self, t: np.ndarray, arrays: Mapping[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    def run(
+        self, t: np.ndarray, arrays: Mapping[str, np.ndarray], switch: tuple[int, np.ndarray] | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Residuals and flags; with ``switch = (k, params)`` the samples from ``k`` on are
+        evaluated with ``params``, the state carried over."""
         n = len(t)
         u = np.zeros((n, self.nin))
         for k, name in enumerate(self.inputs):
@@ -310,15 +314,22 @@ class CBank:
         f = np.zeros((max(1, self.ngen), n), dtype=np.uint8)
         st = self.new_state()
         dp = ctypes.POINTER(ctypes.c_double)
-        self.lib.bank_run(
-            st,
-            n,
-            t.ctypes.data_as(dp),
-            u.ctypes.data_as(dp),
-            self.params.ctypes.data_as(dp),
-            r.ctypes.data_as(dp),
-            f.ctypes.data_as(ctypes.POINTER(ctypes.c_ubyte)),
-        )
+        k, later = (n, self.params) if switch is None else (max(0, min(n, int(switch[0]))), switch[1])
+        for lo, hi, params in ((0, k, self.params), (k, n, np.ascontiguousarray(later, dtype=float))):
+            if hi <= lo:
+                continue
+            rs = np.zeros((max(1, self.ngen), hi - lo))
+            fs = np.zeros((max(1, self.ngen), hi - lo), dtype=np.uint8)
+            self.lib.bank_run(
+                st,
+                hi - lo,
+                np.ascontiguousarray(t[lo:hi]).ctypes.data_as(dp),
+                np.ascontiguousarray(u[lo:hi]).ctypes.data_as(dp),
+                params.ctypes.data_as(dp),
+                rs.ctypes.data_as(dp),
+                fs.ctypes.data_as(ctypes.POINTER(ctypes.c_ubyte)),
+            )
+            r[:, lo:hi], f[:, lo:hi] = rs, fs
         return r[: self.ngen], f[: self.ngen]
 
     def stream(self) -> CStream:

@@ -392,6 +392,27 @@ class PythonBank:
         return xn, f2 | f3 | f4
 
     # ------------------------------------------------------------------ streaming
+    def run_switched(
+        self, time: np.ndarray, signals: Mapping[str, np.ndarray], k: int, later: Mapping[str, float]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """As :meth:`run`, with the parameters ``later`` from sample ``k`` on (states carried
+        over); sample by sample through :meth:`stream`."""
+        t = np.asarray(time, dtype=float)
+        n = len(t)
+        arrays = {name: np.asarray(signals[name], dtype=float) for name in self.program.inputs}
+        res = np.empty((len(self.gens), n))
+        flags = np.zeros((len(self.gens), n), dtype=np.uint8)
+        nominal = self.parameters
+        stream = self.stream()
+        try:
+            for i in range(n):
+                if i == k:
+                    self.parameters = {**nominal, **{p: float(later[p]) for p in nominal if p in later}}
+                res[:, i], flags[:, i] = stream.step(float(t[i]), {a: float(v[i]) for a, v in arrays.items()})
+        finally:
+            self.parameters = nominal
+        return res, flags
+
     def stream(self) -> PythonStream:
         """A per-sample evaluator with the same numbers as :meth:`run`."""
         return PythonStream(self)

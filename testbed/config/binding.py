@@ -104,6 +104,10 @@ class Estimate:
     increase``, e.g. the relative rise of a winding resistance); or ``input``, a surface
     input stuck at the constant ``x`` [its unit]. ``x`` is in the unit of the truth fault's
     magnitude; ``range`` bounds it; ``size`` is its typical size (the first secant step).
+    ``reference``: the magnitude of a fault of the component's first truth fault kind (and
+    its first target) flown in the truth model when the margin level is calibrated, so the
+    level covers what the FDI model does not reproduce of a real fault; without it the
+    component is only emulated in the FDI bank.
     """
 
     __pydantic_config__ = CONFIG
@@ -113,6 +117,10 @@ class Estimate:
     effect: Literal["loss", "increase"] = "increase"
     input: str | None = None
     range: tuple[float, float] | None = None
+    reference: Annotated[
+        float | None,
+        Spec(doc="magnitude of the reference fault flown in the truth model to calibrate the margin level"),
+    ] = None
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -517,6 +525,11 @@ class ModelBinding:
                     raise fail(
                         f"components.{name}.estimate.input",
                         f"'{est.input}' is not a known variable of '{model.name}'{did_you_mean(est.input, knowns)}",
+                    )
+                if est.reference is not None and not comp.faults:
+                    raise fail(
+                        f"components.{name}.estimate.reference",
+                        "a reference fault needs a truth fault kind in 'faults' to fly",
                     )
         groups = {model.equation(f).group or "" for f in model.faults}
         for g in self.groups:

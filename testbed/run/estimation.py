@@ -52,7 +52,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -73,7 +73,7 @@ from testbed.errors import ScenarioError
 from .isolation import Hypothesis, Isolation, _eq_key, candidates, signatures
 
 if TYPE_CHECKING:  # pragma: no cover
-    from testbed.config import ThresholdPolicy
+    from testbed.config import Scenario, ThresholdPolicy
     from testbed.truth import FlightLog
 
     from .bank import FdiSetup
@@ -155,8 +155,9 @@ def _pseudo_alarms(time: np.ndarray, live_from: float) -> list[float]:
 
 def _emulated_data(
     fdi: FdiSetup, log: FlightLog, h: str, t_fault: float, sig: dict[str, np.ndarray]
-) -> tuple[Any, dict[str, np.ndarray]] | None:
-    """(bank, signals) with hypothesis ``h``'s reference fault from ``t_fault``, or None."""
+) -> tuple[dict[str, float], dict[str, np.ndarray]] | None:
+    """(parameter changes from ``t_fault``, signals) with hypothesis ``h``'s reference fault
+    from ``t_fault``, or None."""
     from .sensitivity import parameter_faults
 
     after = log.time >= t_fault
@@ -165,18 +166,48 @@ def _emulated_data(
         ch = h.removeprefix("sensor:")
         entry = declared.sensors[ch]
         fed = [v for v in declared.variables_of(ch) if v in sig]
-        return fdi.bank, {**sig, **{v: np.where(after, sig[v] + entry.fault_size, sig[v]) for v in fed}}
+        return {}, {**sig, **{v: np.where(after, sig[v] + entry.fault_size, sig[v]) for v in fed}}
     comp = declared.components.get(h)
     if comp is None or comp.emulate is None:
         return None
     if comp.emulate.jam is not None and comp.emulate.jam in sig:
         u = sig[comp.emulate.jam]
         k0 = int(np.argmax(after))
-        return fdi.bank, {**sig, comp.emulate.jam: np.where(after, 2.0 * u - u[k0], u)}
+        return {}, {**sig, comp.emulate.jam: np.where(after, 2.0 * u - u[k0], u)}
     changes = parameter_faults(fdi).get(h)
     if not changes:
         return None
-    return fdi.bank.with_parameters(changes), sig
+    return changes, sig
+
+
+def reference_onset(log: FlightLog, policy: ThresholdPolicy) -> float | None:
+    """Where calibration starts its reference faults on a calibration flight [s]: the middle
+    pseudo alarm less the lead; None on a flight too short to calibrate estimation."""
+    times = _pseudo_alarms(np.asarray(log.time), policy.live_from)
+    return times[len(times) // 2] - LEAD if times else None
+
+
+def fly_reference_faults(scenario: Scenario, fdi: FdiSetup, seed: int, onset: float) -> dict[str, FlightLog]:
+    """The calibration flight of ``seed`` flown again in the truth model with each component's
+    reference fault (binding ``components.<name>.estimate.reference``: the first truth fault
+    kind and target of the component) from ``onset``; hypothesis -> its flight log. Flights
+    that diverge are left out."""
+    from testbed.truth import FaultSpec
+
+    from .calibration import fly
+
+    out: dict[str, FlightLog] = {}
+    base = scenario.fault_free()
+    for name, comp in fdi.declared.components.items():
+        est = comp.estimate
+        if est is None or est.reference is None or not comp.faults:
+            continue
+        kind, targets = next(iter(comp.faults.items()))
+        spec = FaultSpec(kind=kind, target=targets[0], start=float(onset), magnitude=float(est.reference))
+        log = fly(replace(base, truth=replace(base.truth, faults=(spec,))), seed)
+        if not log.diverged:
+            out[name] = log
+    return out
 
 
 def calibrate_estimation(
@@ -187,10 +218,13 @@ def calibrate_estimation(
     hyps: Sequence[Hypothesis],
     *,
     model_error: float,
+    truth: Mapping[str, FlightLog] | None = None,
 ) -> dict[str, Any]:
     """The estimation block of a calibration: noise levels, their correlation, the margin
     level and the model error (module docstring), from a fault-free calibration flight of
-    the unit; ``model_error`` is the unit's parameter error margin."""
+    the unit; ``model_error`` is the unit's parameter error margin; ``truth``: the same
+    flight with reference faults flown in the truth model (:func:`fly_reference_faults`),
+    ranked like the emulated ones."""
     models = fault_models(fdi)
     times = _pseudo_alarms(np.asarray(log.time), policy.live_from)
     if not times or not models:
@@ -244,27 +278,32 @@ def calibrate_estimation(
             trials.append({"alarm": ta, "truth": None, "best": ff[0][0], "margin": round(m, 3)})
         if i != len(times) // 2:
             continue
-        # emulated reference faults at the middle pseudo alarm, ranked as a run ranks them
-        for h in models:
-            data = _emulated_data(fdi, log, h, ta - LEAD, sig)
+        # reference faults at the middle pseudo alarm, emulated in the FDI bank and flown in
+        # the truth model, ranked as a run ranks them
+        trial_data = [(h, "emulated", _emulated_data(fdi, log, h, ta - LEAD, sig)) for h in models]
+        trial_data += [
+            (h, "truth", ({}, fdi.binding.signals_from(tl, fdi.bank.inputs)))
+            for h, tl in (truth or {}).items()
+            if h in models and len(tl.time) == len(log.time)
+        ]
+        for h, source, data in trial_data:
             if data is None:
                 continue
-            raw = _run(data[0], fit, data[1])
-            # emulated in the parameters, the fault is there before the onset too: tare on healthy
-            tare = healthy if data[0] is not fdi.bank else None
-            trig = frozenset(
-                n for n in usable if _alarms(raw[n], (tare or raw)[n], fit, cal.residuals[n], ta, n in angles)
-            )
+            changes, fsig = data
+            raw = _run(fdi.bank, fit, fsig, changes)
+            trig = frozenset(n for n in usable if _alarms(raw[n], fit, cal.residuals[n], ta, n in angles))
             if not trig:
                 continue  # the reference fault is not detected here: nothing to isolate
             pool = [g for g in candidates(trig, hyps, sigs)[0] if g in models]
             if h not in pool:
-                trials.append({"alarm": ta, "truth": h, "best": None, "note": "not structurally consistent"})
+                trials.append(
+                    {"alarm": ta, "truth": h, "source": source, "best": None, "note": "not structurally consistent"}
+                )
                 continue
             emulated = FaultFit(
-                data[0], log.time, data[1], onset=ta - LEAD, window=(ta, ta + WINDOW),
-                reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE, tare=tare,
-                correlation=corr,
+                fdi.bank, log.time, fsig, onset=ta - LEAD, window=(ta, ta + WINDOW),
+                reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
+                correlation=corr, changes=changes,
             )  # fmt: skip
             ranking = emulated.rank([m for g in pool for m in models[g]], iterations=3)
             ranked = ranking.estimates
@@ -275,6 +314,7 @@ def calibrate_estimation(
                 {
                     "alarm": ta,
                     "truth": h,
+                    "source": source,
                     "best": ranked[0].hypothesis,
                     "pool": len(pool),
                     "margin": round(ranking.margin(), 3) if len(ranked) > 1 else None,
@@ -293,22 +333,28 @@ def calibrate_estimation(
     }
 
 
-def _alarms(x: np.ndarray, tare: np.ndarray, fit: FaultFit, c: Any, ta: float, angle: bool) -> bool:
-    """Does residual ``x`` (tared on ``tare`` before the onset) leave its calibrated band
-    for a tenth of the fit window?"""
+def _alarms(x: np.ndarray, fit: FaultFit, c: Any, ta: float, angle: bool) -> bool:
+    """Does residual ``x`` (tared before the onset) leave its calibrated band for a tenth of
+    the fit window?"""
     if not math.isfinite(c.threshold):
         return False
     w = (fit.time >= ta) & (fit.time <= ta + WINDOW)
     ref = (fit.time >= fit.onset - REFERENCE) & (fit.time < fit.onset)
-    d = x[w] - float(np.nanmean(np.asarray(tare)[: len(fit.time)][ref]))
+    d = x[w] - float(np.nanmean(x[ref]))
     if angle:
         d = np.angle(np.exp(1j * d))
     return bool(np.mean(np.abs(d) > c.threshold * c.std) > 0.1)
 
 
-def _run(bank: Any, fit: FaultFit, signals: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
+def _run(
+    bank: Any, fit: FaultFit, signals: Mapping[str, np.ndarray], changes: Mapping[str, float]
+) -> dict[str, np.ndarray]:
     keep = len(fit.time)
-    res = bank.run(fit.time, {k: np.asarray(v)[:keep] for k, v in signals.items() if k in bank.inputs})
+    res = bank.run(
+        fit.time,
+        {k: np.asarray(v)[:keep] for k, v in signals.items() if k in bank.inputs},
+        changes_from=(fit.onset, changes) if changes else None,
+    )
     return {n: np.asarray(res.residuals[n], dtype=float) for n in bank.names}
 
 
@@ -482,4 +528,6 @@ __all__ = [
     "calibrate_estimation",
     "estimate_isolation",
     "fault_models",
+    "fly_reference_faults",
+    "reference_onset",
 ]

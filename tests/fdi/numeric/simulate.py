@@ -19,10 +19,12 @@ def dc_motor(
     t_fault: float = 10.0,
     t_end: float = T_END,
     method: str = "DOP853",
+    r_after: float | None = None,
 ) -> tuple[np.ndarray, dict]:
     """V = I R + L dI + Ka I w (+ fault), Tm = Ka I^2, J dw = T - b w, T = Tm - Tl.
 
-    ``method="Radau"`` for a stiff motor (small L).
+    ``method="Radau"`` for a stiff motor (small L); ``r_after``: the winding resistance from
+    ``t_fault`` on (a parameter fault).
     """
     Ka, b, R, J, L = (params[k] for k in ("Ka", "b", "R", "J", "L"))
 
@@ -35,7 +37,8 @@ def dc_motor(
     def f(t, x):
         i, w = x
         fault = fault_e1 if t >= t_fault else 0.0
-        di = (volt(t) - R * i - Ka * i * w - fault) / L
+        r = r_after if (r_after is not None and t >= t_fault) else R
+        di = (volt(t) - r * i - Ka * i * w - fault) / L
         dw = (Ka * i * i - load(t) - b * w) / J
         return [di, dw]
 

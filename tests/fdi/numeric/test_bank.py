@@ -71,6 +71,29 @@ def test_arbitrary_initial_state_converges(dc_motor, backend) -> None:
         assert r[t > 18].max() <= 1e-5 * scale(sig)  # ... that dies out
 
 
+def test_a_parameter_change_during_the_run(dc_motor, backend) -> None:
+    """``changes_from``: a winding resistance that rises at 10 s, states carried over, explains
+    data simulated that way; the same change over the whole run, or none, does not."""
+    gens = valid_generators(dc_motor)
+    p = dc_motor.symbolic.parameters
+    t, sig = dc_motor_sim(p, r_after=1.3 * p["R"])
+    bank = ResidualBank(dc_motor, gens, initial={"I": 1.0, "w": 50.0}, backend=backend)
+    switched = bank.run(t, sig, changes_from=(10.0, {"R": 1.3 * p["R"]}))
+    whole = bank.with_parameters({"R": 1.3 * p["R"]}).run(t, sig)
+    plain = bank.run(t, sig)
+    tol = 1e-5 * scale(sig)
+    before, after = t < 10.0, t >= 10.5
+    sensitive = [n for n in bank.names if np.max(np.abs(plain[n][after])) > 100 * tol]
+    assert sensitive  # the fault shows without the change
+    settled = (t < 10.0) | (t >= 14.0)  # the step in dI/dt excites a transient that dies out
+    for n in bank.names:
+        assert np.max(np.abs(switched[n][settled])) <= tol, n
+        assert np.allclose(switched[n][before], plain[n][before], atol=1e-12), n
+    assert all(np.max(np.abs(whole[n][before])) > 100 * tol for n in sensitive)
+    with pytest.raises(SolverError, match="unknown parameter 'Rm'"):
+        bank.run(t, sig, changes_from=(10.0, {"Rm": 1.0}))
+
+
 def test_all_three_classes_covered(three_tank, pd_mass_fixed) -> None:
     kinds = {g.klass for m in (three_tank, pd_mass_fixed) for g in valid_generators(m)}
     dae = [g for g in valid_generators(pd_mass_fixed) if g.dynamic and g.structural_index == 1]
