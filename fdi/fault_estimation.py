@@ -374,6 +374,10 @@ class FaultFit:
     changes
         Bank parameters that take these values from ``onset`` in the data (a parameter fault
         emulated in the bank rather than in the signals); hypotheses act on top of them.
+    nuisance
+        Sensor -> (the signals it feeds, its turn-on bias standard deviation): biases present
+        over the whole flight, fitted with every hypothesis under their Gaussian prior (module
+        docstring).
     """
 
     def __init__(
@@ -391,6 +395,7 @@ class FaultFit:
         tare: Mapping[str, np.ndarray] | None = None,
         correlation: ResidualCorrelation | None = None,
         changes: Mapping[str, float] | None = None,
+        nuisance: Mapping[str, tuple[Sequence[str], float]] | None = None,
     ) -> None:
         t = np.asarray(time, dtype=float)
         self.changes = dict(changes or {})
@@ -436,7 +441,16 @@ class FaultFit:
         self.weights = np.array(weights)
         self.correlation = correlation.sub(self.names) if correlation is not None else np.eye(len(self.names))
         self.base = self.vector(base)
-        self.cost0 = float(self.base @ self.base)
+        self.ref_index = np.flatnonzero(ref)
+        self.nuisance_spec = [
+            (name, tuple(v for v in fed if v in self.signals), float(std))
+            for name, (fed, std) in (nuisance or {}).items()
+            if any(v in self.signals for v in fed) and math.isfinite(std) and std > 0
+        ]
+        #: weighted effect of a one-sigma turn-on bias of each nuisance sensor on the
+        #: fault-free bank, columns
+        self.nuisance = self._nuisance_columns(self.signals, None, base)
+        self.cost0 = self.penalised(self.base)
         #: independent samples in the fit
         self.effective = float(len(fit) * sum(share))
         k0 = int(np.argmax(self.after)) if self.after.any() else len(self.time) - 1
@@ -449,6 +463,67 @@ class FaultFit:
         changes = {**self.changes, **(changes or {})}
         res = bank.run(self.time, signals, changes_from=(self.onset, changes) if changes else None)
         return {n: np.asarray(res.residuals[n], dtype=float) for n in bank.names}
+
+    def _retared(self, raw: Mapping[str, np.ndarray]) -> np.ndarray:
+        """Weighted residuals of the fit window tared on their own reference means."""
+        rows = []
+        for n, w in zip(self.names, self.weights, strict=True):
+            x = np.asarray(raw[n], dtype=float)
+            ref = x[self.ref_index]
+            ref = ref[np.isfinite(ref)]
+            c = (float(np.angle(np.mean(np.exp(1j * ref)))) if n in self.wrap else float(np.mean(ref))) if len(ref) else 0.0
+            d = x[self.fit_index] - c
+            rows.append(w * (_wrap(d) if n in self.wrap else d))
+        return np.concatenate(rows)
+
+    def _nuisance_columns(
+        self,
+        signals: Mapping[str, np.ndarray],
+        changes: Mapping[str, float] | None,
+        raw: Mapping[str, np.ndarray],
+    ) -> np.ndarray:
+        """Weighted, re-tared effect of each nuisance sensor's one-sigma bias over the whole
+        flight on the bank run ``(signals, changes)`` whose residuals are ``raw``."""
+        ref = self._retared(raw)
+        cols = []
+        for _, fed, std in self.nuisance_spec:
+            sig = {**signals, **{v: signals[v] + std for v in fed}}
+            col = self._retared(self._raw(self.bank, sig, changes)) - ref
+            cols.append(np.where(np.isfinite(col), col, 0.0))
+        return np.column_stack(cols) if cols else np.zeros((len(ref), 0))
+
+    def project(
+        self, e: np.ndarray, g: np.ndarray | None = None, N: np.ndarray | None = None
+    ) -> tuple[np.ndarray, float, float, float]:
+        """``e`` with the nuisance biases (and a step ``delta`` along ``g``) fitted out, the
+        minimiser of ``|e + g delta + N beta|^2 + |beta|^2`` (``N``: the nuisance columns
+        where ``e`` was evaluated; default those of the fault-free bank).
+
+        Returns the fitted residual vector, the prior's cost ``|beta|^2``, ``delta`` and the
+        variance factor of ``delta`` (``1 / g'g`` without nuisance; inf without ``g``).
+        """
+        N = self.nuisance if N is None else N
+        A = N if g is None else np.column_stack([g, N])
+        if A.shape[1] == 0 or (g is not None and not float(g @ g) > 0):
+            return e, 0.0, 0.0, (1.0 / float(g @ g) if g is not None and float(g @ g) > 0 else math.inf)
+        prior = np.ones(A.shape[1])
+        if g is not None:
+            prior[0] = 0.0
+        try:
+            Minv = np.linalg.inv(A.T @ A + np.diag(prior))
+        except np.linalg.LinAlgError:
+            return e, 0.0, 0.0, math.inf
+        x = -Minv @ (A.T @ e)
+        beta = x[1:] if g is not None else x
+        if g is None:
+            return e + A @ x, float(beta @ beta), 0.0, math.inf
+        return e + A @ x, float(beta @ beta), float(x[0]), float(Minv[0, 0])
+
+    def penalised(self, e: np.ndarray) -> float:
+        """``min_beta |e + N beta|^2 + |beta|^2``: the cost of ``e`` with the nuisance biases
+        fitted out (``e'e`` without nuisance)."""
+        fitted, prior, _, _ = self.project(e)
+        return float(fitted @ fitted) + prior
 
     def vector(self, raw: Mapping[str, np.ndarray]) -> np.ndarray:
         """Weighted, tared residuals of the fit window, residual-major."""
@@ -463,7 +538,15 @@ class FaultFit:
     def evaluate(self, model: FaultModel, targets: tuple[str, ...], theta: float) -> np.ndarray:
         """The weighted residual vector with ``model``'s parameter at ``theta``; samples the
         hypothesis makes non-finite keep their fault-free value (no credit for them)."""
-        sig, changes = self.signals, None
+        sig, changes = self._hypothesis(model, targets, theta)
+        e = self.vector(self._raw(self.bank, sig, changes))
+        return np.where(np.isfinite(e), e, self.base)
+
+    def _hypothesis(
+        self, model: FaultModel, targets: tuple[str, ...], theta: float
+    ) -> tuple[dict[str, np.ndarray], dict[str, float] | None]:
+        """The bank's signals and parameter changes from the onset under ``model`` at ``theta``."""
+        sig, changes = dict(self.signals), None
         if model.kind == "scale":
             factor = 1.0 + model.sign * theta
             now = {**self.bank.parameters, **self.changes}
@@ -478,8 +561,7 @@ class FaultFit:
                     sig[v] = np.where(self.after, x / (1.0 + theta), x)
                 else:
                     sig[v] = np.where(self.after, theta, x)
-        e = self.vector(self._raw(self.bank, sig, changes))
-        return np.where(np.isfinite(e), e, self.base)
+        return sig, changes
 
     def inflation(self, d: np.ndarray) -> float:
         """``kappa(d)``: the noise variance along weighted direction ``d`` over what independent
@@ -539,12 +621,23 @@ class FaultFit:
                     best_t, best_e = mid, em
                 else:
                     break
-        cost = float(best_e @ best_e)
-        gg = float(g @ g)
+        settled_e, settled_t = best_e, best_t
+        # the nuisance turn-on biases fitted jointly with a last linearised step in theta,
+        # their effect taken where the hypothesis was fitted (a bias changes how the bank
+        # responds to the fault, not only its offset)
+        N = None
+        if self.nuisance_spec:
+            sig, changes = self._hypothesis(model, targets, best_t)
+            N = self._nuisance_columns(sig, changes, self._raw(self.bank, sig, changes))
+        fitted, prior, delta, var = self.project(best_e, g, N)
+        if self.nuisance.shape[1]:
+            best_t = float(np.clip(best_t + delta, lo, hi))
+        best_e = fitted
+        cost = float(fitted @ fitted) + prior
         chi = cost / max(1.0, self.effective - 1.0)  # reduced chi-square, one parameter
-        std = math.sqrt(max(1.0, chi) * self.inflation(g) / gg) if gg > 0 else math.inf
-        settled = self._settled(g, best_e, best_t, std)
-        cost_free = self.cost0 if model.kind != "constant" else float(e0 @ e0)
+        std = math.sqrt(max(1.0, chi) * self.inflation(g) * var) if math.isfinite(var) else math.inf
+        settled = self._settled(g, settled_e, settled_t, std)
+        cost_free = self.cost0 if model.kind != "constant" else self.penalised(e0)
         est = FaultEstimate(
             hypothesis=model.hypothesis,
             kind=model.kind,
@@ -585,19 +678,21 @@ class FaultFit:
             if m.hypothesis not in best or est.cost < best[m.hypothesis][0].cost:
                 best[m.hypothesis] = (est, e)
         ordered = sorted(best.values(), key=lambda x: (x[0].cost, x[0].hypothesis))
-        scaled = tuple(self.scaled_margins([e for _, e in ordered]))
+        scaled = tuple(self.scaled_margins([e for _, e in ordered], [x.cost for x, _ in ordered]))
         return Ranking(
             tuple(x for x, _ in ordered), self.cost0, len(self.fit_index), tuple(self.names), scaled
         )
 
-    def scaled_margins(self, vectors: Sequence[np.ndarray]) -> list[float]:
-        """Each fitted residual vector's cost above the first's, over ``kappa`` of the
-        difference (``vectors`` best first)."""
+    def scaled_margins(
+        self, vectors: Sequence[np.ndarray], costs: Sequence[float] | None = None
+    ) -> list[float]:
+        """Each fitted residual vector's cost (``e'e`` unless ``costs`` gives it) above the
+        first's, over ``kappa`` of the difference (``vectors`` best first)."""
         if not vectors:
             return []
+        c = [float(e @ e) for e in vectors] if costs is None else list(costs)
         e1 = vectors[0]
-        c1 = float(e1 @ e1)
-        return [max(0.0, float(e @ e) - c1) / self.inflation(e - e1) for e in vectors]
+        return [max(0.0, ci - c[0]) / self.inflation(e - e1) for e, ci in zip(vectors, c, strict=True)]
 
 
 __all__ = [

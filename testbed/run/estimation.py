@@ -136,6 +136,19 @@ def fault_models(fdi: FdiSetup) -> dict[str, tuple[FaultModel, ...]]:
     return out
 
 
+def turn_on_biases(fdi: FdiSetup) -> dict[str, tuple[tuple[str, ...], float]]:
+    """Sensor -> (the bank inputs it feeds, its datasheet turn-on bias std): the nuisance
+    biases every hypothesis is fitted with (binding ``sensors.<channel>.bias_std``)."""
+    declared = fdi.declared
+    inputs = set(fdi.bank.inputs)
+    out = {}
+    for channel, entry in declared.sensors.items():
+        fed = tuple(v for v in declared.variables_of(channel) if v in inputs)
+        if fed and entry.bias_std:
+            out[f"sensor:{channel}"] = (fed, float(entry.bias_std))
+    return out
+
+
 def _noise(cal: Calibration) -> dict[str, NoiseLevel]:
     return {n: NoiseLevel(float(s), float(t)) for n, (s, t) in cal.estimation.get("noise", {}).items()}
 
@@ -262,6 +275,7 @@ def calibrate_estimation(
     corr = ResidualCorrelation.estimate(normalised)
     sigs = signatures(hyps, fdi.sensitivity)
     flat = [m for ms in models.values() for m in ms]
+    nuisance = turn_on_biases(fdi)
     trials: list[dict[str, Any]] = []
     worst = 0.0
     for i, ta in enumerate(times):
@@ -303,7 +317,7 @@ def calibrate_estimation(
             emulated = FaultFit(
                 fdi.bank, log.time, fsig, onset=ta - LEAD, window=(ta, ta + WINDOW),
                 reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
-                correlation=corr, changes=changes,
+                correlation=corr, changes=changes, nuisance=nuisance,
             )  # fmt: skip
             ranking = emulated.rank([m for g in pool for m in models[g]], iterations=3)
             ranked = ranking.estimates
@@ -486,7 +500,7 @@ def estimate_isolation(
         fit = FaultFit(
             fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, t_end), reference=REFERENCE,
             noise=_noise(cal), wrap=sorted(fdi.angle_residuals), decimate=DECIMATE,
-            correlation=_correlation(cal),
+            correlation=_correlation(cal), nuisance=turn_on_biases(fdi),
         )  # fmt: skip
     except AnalysisError as exc:  # no usable residual or no reference window before the alarm
         return EstimatedIsolation(
