@@ -629,13 +629,16 @@ class FaultFit:
         if self.nuisance_spec:
             sig, changes = self._hypothesis(model, targets, best_t)
             N = self._nuisance_columns(sig, changes, self._raw(self.bank, sig, changes))
-        fitted, prior, delta, var = self.project(best_e, g, N)
-        if self.nuisance.shape[1]:
-            best_t = float(np.clip(best_t + delta, lo, hi))
+        # The joint step moves theta along directions the linearised biases share with the
+        # fault (a Pitot or barometer bias and blade damage both move the advance ratio), and
+        # moves it too far where the bias effect is nonlinear: the estimate stays the
+        # hypothesis's own fit, the cost (what ranks) is the one with the biases fitted out.
+        fitted, prior, _, _ = self.project(best_e, g, N)
         best_e = fitted
         cost = float(fitted @ fitted) + prior
+        gg = float(g @ g)
         chi = cost / max(1.0, self.effective - 1.0)  # reduced chi-square, one parameter
-        std = math.sqrt(max(1.0, chi) * self.inflation(g) * var) if math.isfinite(var) else math.inf
+        std = math.sqrt(max(1.0, chi) * self.inflation(g) / gg) if gg > 0 else math.inf
         settled = self._settled(g, settled_e, settled_t, std)
         cost_free = self.cost0 if model.kind != "constant" else self.penalised(e0)
         est = FaultEstimate(
