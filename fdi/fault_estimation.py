@@ -576,7 +576,11 @@ class FaultFit:
         """Fit ``model``'s parameter (Gauss-Newton with a secant derivative, bounded)."""
         return self._fit(model, iterations)[0]
 
-    def _fit(self, model: FaultModel, iterations: int) -> tuple[FaultEstimate, np.ndarray]:
+    def _fit(
+        self, model: FaultModel, iterations: int, *, local: bool = True
+    ) -> tuple[FaultEstimate, np.ndarray]:
+        """Fit ``model``; the nuisance biases' effect is taken at the fitted fault when
+        ``local`` (one bank run per nuisance sensor), else on the fault-free bank."""
         targets = model.resolve(self.bank)
         lo, hi = model.bounds
         if model.kind == "constant":
@@ -626,7 +630,7 @@ class FaultFit:
         # their effect taken where the hypothesis was fitted (a bias changes how the bank
         # responds to the fault, not only its offset)
         N = None
-        if self.nuisance_spec:
+        if self.nuisance_spec and local:
             sig, changes = self._hypothesis(model, targets, best_t)
             N = self._nuisance_columns(sig, changes, self._raw(self.bank, sig, changes))
         # The joint step moves theta along directions the linearised biases share with the
@@ -672,14 +676,26 @@ class FaultFit:
         k = int(out[-1]) + 1 if len(out) else 0
         return float(self.time[self.fit_index[min(k, m - 1)]])
 
-    def rank(self, models: Sequence[FaultModel], *, iterations: int = 6) -> Ranking:
+    def rank(self, models: Sequence[FaultModel], *, iterations: int = 6, local: int = 3) -> Ranking:
         """Estimate every model; a hypothesis with several models keeps its best fit. Margins
-        are scaled by the correlation inflation of the direction to the best."""
-        best: dict[str, tuple[FaultEstimate, np.ndarray]] = {}
-        for m in models:
-            est, e = self._fit(m, iterations)
-            if m.hypothesis not in best or est.cost < best[m.hypothesis][0].cost:
-                best[m.hypothesis] = (est, e)
+        are scaled by the correlation inflation of the direction to the best.
+
+        With nuisance biases, every model is first fitted with their effect on the fault-free
+        bank, then the ``local`` best hypotheses again with their effect at the fitted fault
+        (a bias changes how the bank responds to a fault, not only its offset)."""
+
+        def keep_best(fits: list[tuple[FaultModel, tuple[FaultEstimate, np.ndarray]]]) -> dict:
+            best: dict[str, tuple[FaultEstimate, np.ndarray]] = {}
+            for m, (est, e) in fits:
+                if m.hypothesis not in best or est.cost < best[m.hypothesis][0].cost:
+                    best[m.hypothesis] = (est, e)
+            return best
+
+        fits = [(m, self._fit(m, iterations, local=False)) for m in models]
+        best = keep_best(fits)
+        if self.nuisance_spec and local > 0:
+            top = sorted(best, key=lambda h: (best[h][0].cost, h))[:local]
+            best.update(keep_best([(m, self._fit(m, iterations)) for m in models if m.hypothesis in top]))
         ordered = sorted(best.values(), key=lambda x: (x[0].cost, x[0].hypothesis))
         scaled = tuple(self.scaled_margins([e for _, e in ordered], [x.cost for x, _ in ordered]))
         return Ranking(

@@ -29,8 +29,7 @@ from testbed.errors import SimulationError
 from testbed.run import calibration as pipeline
 from testbed.run.bank import FdiSetup
 from testbed.run.calibration import Calibration, CalibrationFlight, calibrate_from, fly
-from testbed.run.estimation import calibrate_estimation, fly_reference_faults, reference_onset
-from testbed.run.isolation import hypotheses
+from testbed.run.estimation import estimation_for_unit
 from testbed.run.pipeline import with_parameters
 from testbed.run.sensitivity import emulate
 from testbed.run.sequential import identify_unit
@@ -114,13 +113,7 @@ def sensitivity_task(
     fdi = unit_setup(campaign, unit, calibration.parameters)
     log = fly(scenario, draw.flight_seed)
     sens = emulate(fdi, log, calibration, scenario.fdi.thresholds)
-    hyps = hypotheses(fdi.model, fdi.declared)
-    onset = reference_onset(log, scenario.fdi.thresholds)
-    truth = fly_reference_faults(scenario, fdi, draw.flight_seed, onset) if onset is not None else {}
-    est = calibrate_estimation(
-        fdi, log, replace(calibration, sensitivity=sens), scenario.fdi.thresholds, hyps,
-        model_error=scenario.fdi.parameter_error, truth=truth,
-    )  # fmt: skip
+    est = estimation_for_unit(scenario, fdi, log, replace(calibration, sensitivity=sens), draw.flight_seed)
     return {"sensitivity": sens, "estimation": est}
 
 

@@ -223,6 +223,25 @@ def fly_reference_faults(scenario: Scenario, fdi: FdiSetup, seed: int, onset: fl
     return out
 
 
+def estimation_for_unit(
+    scenario: Scenario, fdi: FdiSetup, log: FlightLog, cal: Calibration, seed: int
+) -> dict[str, Any]:
+    """The estimation block of a unit's calibration as runs and campaigns make it: on its
+    calibration flight ``log`` (flown with ``seed``), with the components' reference faults
+    flown again in the truth model (:func:`fly_reference_faults`)."""
+    from .isolation import hypotheses
+
+    policy = scenario.fdi.thresholds
+    onset = reference_onset(log, policy)
+    truth = fly_reference_faults(scenario, fdi, seed, onset) if onset is not None else {}
+    est = calibrate_estimation(
+        fdi, log, cal, policy, hypotheses(fdi.model, fdi.declared),
+        model_error=scenario.fdi.parameter_error, truth=truth,
+    )  # fmt: skip
+    est["reference_flights"] = sorted(truth)
+    return est
+
+
 def calibrate_estimation(
     fdi: FdiSetup,
     log: FlightLog,
@@ -275,6 +294,8 @@ def calibrate_estimation(
     corr = ResidualCorrelation.estimate(normalised)
     sigs = signatures(hyps, fdi.sensitivity)
     flat = [m for ms in models.values() for m in ms]
+    # the flight's own turn-on biases are fitted out of the truth-flown trials only (the
+    # emulated ones are many, and a level set without them errs on the cautious side)
     nuisance = turn_on_biases(fdi)
     trials: list[dict[str, Any]] = []
     worst = 0.0
@@ -317,7 +338,7 @@ def calibrate_estimation(
             emulated = FaultFit(
                 fdi.bank, log.time, fsig, onset=ta - LEAD, window=(ta, ta + WINDOW),
                 reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
-                correlation=corr, changes=changes, nuisance=nuisance,
+                correlation=corr, changes=changes, nuisance=nuisance if source == "truth" else None,
             )  # fmt: skip
             ranking = emulated.rank([m for g in pool for m in models[g]], iterations=3)
             ranked = ranking.estimates
@@ -541,6 +562,7 @@ __all__ = [
     "EstimatedIsolation",
     "calibrate_estimation",
     "estimate_isolation",
+    "estimation_for_unit",
     "fault_models",
     "fly_reference_faults",
     "reference_onset",

@@ -29,14 +29,7 @@ from .bank import FdiSetup, build_fdi, seed_streams
 from .cache import Unusable, cache_dir, code_version, note, read_checked_json, write_checked_json
 from .calibration import Calibration, calibrate, fly
 from .detection import RunDetection, detect
-from .estimation import (
-    EstimatedIsolation,
-    calibrate_estimation,
-    estimate_isolation,
-    fault_models,
-    fly_reference_faults,
-    reference_onset,
-)
+from .estimation import EstimatedIsolation, estimate_isolation, estimation_for_unit, fault_models
 from .isolation import Hypothesis, Isolation, hypotheses, isolate, isolation_verdict
 from .sensitivity import direction_consistent, emulate, first_responders, one_way, prebuild
 from .sequential import identify_unit
@@ -242,16 +235,13 @@ def calibration_for(
     sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
     params = dict(fdi.parameters) if ident is not None else {}
     cal = replace(cal, sensitivity=sens, parameters=params, identification=report)
-    onset = reference_onset(first, scenario.fdi.thresholds)
-    truth = fly_reference_faults(scenario, fdi, cal.seeds[0], onset) if onset is not None else {}
-    if progress and truth:
-        progress(f"fault estimation: reference faults flown in the truth model: {', '.join(truth)}")
-    est = calibrate_estimation(
-        fdi, first, cal, scenario.fdi.thresholds, hypotheses(fdi.model, fdi.declared),
-        model_error=scenario.fdi.parameter_error, truth=truth,
-    )  # fmt: skip
+    est = estimation_for_unit(scenario, fdi, first, cal, cal.seeds[0])
     if progress:
-        progress(f"fault estimation: margin level {est['level']:.1f} from {len(est['trials'])} trials")
+        flown = est["reference_flights"]
+        progress(
+            f"fault estimation: margin level {est['level']:.1f} from {len(est['trials'])} trials"
+            + (f" (reference faults flown in the truth model: {', '.join(flown)})" if flown else "")
+        )
     cal = replace(cal, estimation=est)
     write_checked_json(path, {"key": key, "calibration": cal.to_json()})
     return cal

@@ -15,7 +15,7 @@ from testbed.campaign import ExecutorConfig, load_campaign, run_campaign
 from testbed.run import RunResult
 from testbed.run.bank import build_fdi
 from testbed.run.calibration import Calibration, calibrate_from, calibration_flight, fly
-from testbed.run.estimation import calibrate_estimation
+from testbed.run.estimation import estimation_for_unit
 from testbed.run.isolation import hypotheses
 from testbed.run.pipeline import score_flight
 from testbed.run.sensitivity import emulate
@@ -47,12 +47,13 @@ def test_campaign_unit_equals_the_single_run_pipeline_on_the_same_flights(tmp_pa
         logs.append(log)
     cal = calibrate_from(flights, base.fdi.thresholds, key=stored["key"])
     sens = emulate(fdi, logs[0], cal, base.fdi.thresholds)
-    hyps = hypotheses(fdi.model, fdi.declared)
-    est = calibrate_estimation(
-        fdi, logs[0], replace(cal, sensitivity=sens), base.fdi.thresholds, hyps,
-        model_error=unit.parameter_error,
+    est = estimation_for_unit(
+        campaign.scenario(campaign.calibration_draw(0, 0)), fdi, logs[0], replace(cal, sensitivity=sens),
+        flights[0].flight_seed,
     )  # fmt: skip
+    assert est["reference_flights"] == ["motor", "propeller"]  # flown in the truth model
     cal = replace(cal, sensitivity=sens, estimation=est)
+    hyps = hypotheses(fdi.model, fdi.declared)
 
     from_campaign = Calibration.from_json(stored)
     assert cal.seeds == from_campaign.seeds
