@@ -92,6 +92,16 @@ components:
     faults: {motor_resistance: [motor]}
     emulate: {parameters: {R_m: 0.5}, one_way: true}                       # the winding resistance doubled
     estimate: {label: winding resistance increase, parameters: [R_m], effect: increase, size: 0.5, range: [-0.9, 20.0], reference: 1.0}
+  rotor:
+    # dn_p = (P_mot - P_p) / (2 pi omega_p (J_p + J_mot)): the rotor's inertia (a thrown
+    # balance weight, a slipping hub); no truth fault acts on it, but isolation must be able
+    # to rule it out
+    equations: [c96]
+    estimate: {label: rotor inertia change, parameters: [J_p, J_mot], effect: increase, size: 0.2, range: [-0.9, 10.0]}
+  motor bearings:
+    # I_i = I_mot - I_0 - E_i / R_1: the no-load current (bearing friction, iron losses)
+    equations: [c101]
+    estimate: {label: no-load current increase, parameters: [I_0], effect: increase, size: 0.5, range: [-0.9, 20.0]}
   battery/ESC:
     # V_mot = delta_t (V_bat - delta_t I_mot (R_bat + R_s)); V_bat is unknown, so c103 is
     # structurally undetectable (the paper's result)
