@@ -138,3 +138,58 @@ highlight:
   requires: [c95, c96]
   closest_to: [c91, c92, c94, c95, c96, c99, c100, c101, c107, c109, c110, c112, c113,
                s12, s17, s20, s21, s22, d_n_p]
+
+# Data validity of the sensor channels on simulated flights (testbed.run.validity; docs/
+# detection.md): a channel with no finite sample for `gap` sensor periods has dropped out, one
+# exactly constant for `frozen` s (at least `frozen_samples` sensor samples; every sensor of the
+# suite has white noise, so a healthy one never repeats a value) is frozen. Per channel, in its
+# unit: `range`, the physically possible readings (the sensor's full scale, or what the airframe
+# can reach); `max_rate`, the fastest physical change between two sensor samples plus a 10-sigma
+# step of the sensor's white noise (10 sqrt(2) sigma x rate). Measured on fault-free 300 s
+# flights in moderate turbulence (cruise_turns, patrol), the largest steps are 5-30 % of these.
+# The motor voltage and current have no rate limit: the ESC output steps with the throttle.
+validity:
+  frozen: 1.0
+  frozen_samples: 5
+  gap: 3.0
+  channels:
+    # MEMS accelerometer full scale +-16 g; jerk: a 2 g step in one 10 ms sample (noise: 42)
+    a_m_x: {range: [-156.9, 156.9], max_rate: 2000.0}
+    a_m_y: {range: [-156.9, 156.9], max_rate: 2000.0}
+    a_m_z: {range: [-156.9, 156.9], max_rate: 2000.0}
+    # gyroscope full scale +-2000 deg/s; angular acceleration of a 2 kg airframe < 50 rad/s^2
+    # (measured <= 7.5 in moderate turbulence; noise: 2.5)
+    p_m: {range: [-34.9, 34.9], max_rate: 50.0}
+    q_m: {range: [-34.9, 34.9], max_rate: 50.0}
+    r_m: {range: [-34.9, 34.9], max_rate: 50.0}
+    # Euler angles: roll and heading in (-pi, pi], pitch in [-pi/2, pi/2]; attitude rates
+    # < 15 rad/s (noise: 3.7)
+    phi_m: {range: [-3.1416, 3.1416], max_rate: 20.0}
+    theta_m: {range: [-1.6, 1.6], max_rate: 20.0}
+    psi_m: {range: [-3.1416, 3.1416], max_rate: 20.0, angle: true}
+    # GPS: latitude and longitude on the globe; 100 m/s over ground at most (1.6e-5 rad/s of
+    # latitude, 3.1e-5 rad/s of longitude up to 60 deg latitude), noise 0.2 m at 5 Hz: 2.2e-6
+    lat_gps: {range: [-1.5708, 1.5708], max_rate: 2.0e-5}
+    lon_gps: {range: [-3.1416, 3.1416], max_rate: 4.0e-5, angle: true}
+    # altitude from the Dead Sea (-430 m) to the 18 km COCOM limit; climb < 20 m/s (noise: 28)
+    z_gps: {range: [-500.0, 18000.0], max_rate: 50.0}
+    # ground speed of a small UAV < 100 m/s; acceleration < 20 m/s^2 (noise: 3.5)
+    Vg_gps: {range: [0.0, 100.0], max_rate: 25.0}
+    # course: turn rate < 2 rad/s, course noise 0.05 m/s / Vg (3.5 rad/s at 1 m/s)
+    chi_gps: {range: [-3.1416, 3.1416], max_rate: 10.0, angle: true}
+    # barometer full scale 10-1200 mbar (MS5611); 20 m/s of climb is 240 Pa/s (noise: 7100)
+    P_bar: {range: [1000.0, 120000.0], max_rate: 10000.0}
+    # thermometer operating range -40 to +85 degC (noise 0.2 K at 10 Hz: 28)
+    T_m: {range: [233.15, 358.15], max_rate: 50.0}
+    # total pressure: static range plus the dynamic pressure at 100 m/s (6.1 kPa); a gust of
+    # 20 m/s^2 at 30 m/s changes it by 720 Pa/s (noise: 2800)
+    Pt_m: {range: [1000.0, 127000.0], max_rate: 10000.0}
+    # vanes: +-90 deg of travel; gust-driven angle rates < 15 rad/s (noise: 3.7)
+    alpha_m: {range: [-1.5708, 1.5708], max_rate: 20.0}
+    beta_m: {range: [-1.5708, 1.5708], max_rate: 20.0}
+    # power module: 0-60 V and 0-120 A; the lower bounds sit 16-25 sigma of the sensor noise
+    # below a zero reading (a stopped motor reads noise around 0)
+    V_mot_m: {range: [-1.0, 60.0]}
+    I_mot_m: {range: [-5.0, 120.0]}
+    # rpm: up to 30000 rpm; spin-up of the motor and propeller < 1500 rev/s^2 (noise: 212)
+    n_m: {range: [-5.0, 500.0], max_rate: 3000.0}

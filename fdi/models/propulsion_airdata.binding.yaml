@@ -49,3 +49,15 @@ highlight:
   closest_to: [advance_ratio, cp_polynomial, prop_power, rotor_balance, d_n, y_rpm, emf_constant,
                winding_drop, armature_current, shaft_power, y_volt, y_amp, y_pitot, pitot_static,
                y_baro, y_oat, gas_law]
+
+# Data validity of the sensor channels on simulated flights (testbed.run.validity): the same
+# sensors and limits as fixed_wing_uav.binding.yaml, which gives the physical reasons.
+validity:
+  channels:
+    n_m: {range: [-5.0, 500.0], max_rate: 3000.0}
+    V_mot_m: {range: [-1.0, 60.0]}
+    I_mot_m: {range: [-5.0, 120.0]}
+    P_bar: {range: [1000.0, 120000.0], max_rate: 10000.0}
+    Pt_m: {range: [1000.0, 127000.0], max_rate: 10000.0}
+    T_m: {range: [233.15, 358.15], max_rate: 50.0}
+    z_gps: {range: [-500.0, 18000.0], max_rate: 50.0}

@@ -9,6 +9,8 @@ A model ``<name>.yaml`` ships with ``<name>.binding.yaml`` beside it. It declare
   and how its fault is emulated (scaled FDI parameters, or a jammed input);
 * ``groups``: the component of every other fault-susceptible equation, by model group;
 * ``angle_residuals``, ``exact_parameter_groups`` and the ``highlight`` residual;
+* ``validity`` (optional): the data-validity limits of the sensor channels on simulated
+  flights (range, rate, frozen window; :class:`Validity`);
 * ``logs`` (optional): how recorded flight logs feed the model (:class:`LogMap`): per log
   format, its reader, time column and, for each known variable, the column, its unit, a scale
   and the validity limits of the channel; the threshold policy of replays and the prior
@@ -74,6 +76,50 @@ class SensorEntry:
         check_fields(self)
 
 
+def check_range(value_range: tuple[float, float] | None, key: str = "range") -> None:
+    """A validity or estimate range must be ``[low, high]`` with ``low < high``."""
+    if value_range is not None and not value_range[0] < value_range[1]:
+        raise ScenarioError(f"{key} must be [low, high] with low < high, not {list(value_range)}")
+
+
+@dataclass(frozen=True)
+class ChannelLimits:
+    """The data-validity limits of one sensor channel, in the channel's unit
+    (:mod:`testbed.run.validity`): values outside ``range`` are physically implausible, a step
+    between consecutive sensor samples faster than ``max_rate`` per second is a jump, and a
+    value unchanged for ``frozen`` seconds while the sensor keeps sampling is frozen.
+    ``angle``: the channel is an angle wrapped to (-pi, pi] (its steps are wrapped too)."""
+
+    __pydantic_config__ = CONFIG
+    range: tuple[float, float] | None = None
+    max_rate: Annotated[float | None, Spec(gt=0, unit="channel unit / s")] = None
+    frozen: Annotated[float | None, Spec(gt=0, unit="s", doc="frozen-value window")] = None
+    angle: bool = False
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        check_range(self.range)
+
+
+@dataclass(frozen=True)
+class Validity:
+    """Data-validity monitoring of the sensor channels of a simulated flight.
+
+    ``frozen`` is the default frozen-value window [s] (at least ``frozen_samples`` sensor
+    samples); ``gap``: no finite sample for longer than ``gap`` sensor periods is a dropout;
+    ``channels``: each sensor channel's own limits.
+    """
+
+    __pydantic_config__ = CONFIG
+    frozen: Annotated[float, Spec(gt=0, unit="s", doc="default frozen-value window")] = 1.0
+    frozen_samples: Annotated[int, Spec(ge=2, doc="least sensor samples in a frozen window")] = 5
+    gap: Annotated[float, Spec(gt=1, le=1000, doc="in sensor sampling periods")] = 3.0
+    channels: dict[str, ChannelLimits] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
 @dataclass(frozen=True)
 class Emulation:
     """How a component's fault is emulated on a fault-free flight.
@@ -126,8 +172,7 @@ class Estimate:
         check_fields(self)
         if bool(self.parameters) == (self.input is not None):
             raise ScenarioError("estimate needs exactly one of 'parameters' or 'input'")
-        if self.range is not None and not self.range[0] < self.range[1]:
-            raise ScenarioError(f"estimate.range must be [low, high] with low < high, not {list(self.range)}")
+        check_range(self.range, "estimate.range")
 
 
 @dataclass(frozen=True)
@@ -204,8 +249,7 @@ class LogSignal:
         check_fields(self)
         if self.scale == 0:
             raise ScenarioError("scale must not be 0")
-        if self.range is not None and not self.range[0] < self.range[1]:
-            raise ScenarioError(f"range must be [low, high] with low < high, got {list(self.range)}")
+        check_range(self.range)
 
 
 @dataclass(frozen=True)
@@ -340,6 +384,7 @@ class ModelBinding:
     angle_residuals: tuple[str, ...] = ()
     exact_parameter_groups: tuple[str, ...] = ()
     highlight: Highlight | None = None
+    validity: Validity = field(default_factory=Validity)
     logs: LogMap | None = None
     source: str = field(default="", init=False, compare=False)  #: the file it was read from
 
@@ -476,6 +521,12 @@ class ModelBinding:
                     f"sensors.{channel}.equation",
                     f"'{entry.equation}' is not a fault-susceptible equation of '{model.name}'"
                     f"{did_you_mean(entry.equation, faults)}",
+                )
+        for channel in self.validity.channels:
+            if channel not in self.sensors:
+                raise fail(
+                    f"validity.channels.{channel}",
+                    f"not a sensor channel of the binding{did_you_mean(channel, self.sensors)}",
                 )
         params = tuple(sym.parameters) if sym is not None else ()
         for name, comp in self.components.items():

@@ -43,6 +43,7 @@ class ChannelValidity:
     reasons: dict[str, float] = field(default_factory=dict)  #: check -> first time it fired [s]
     share: float = 0.0  #: invalid share of the grid after the first sample
     failed: bool = False
+    checks: dict[str, np.ndarray] = field(default_factory=dict)  #: check -> its marks on the grid
 
     def to_dict(self) -> dict[str, object]:
         return {
@@ -87,21 +88,25 @@ def check_channel(
     value_range: tuple[float, float] | None = None,
     max_rate: float | None = None,
     frozen: float = 0.0,
+    angle: bool = False,
+    start: float | None = None,
 ) -> ChannelValidity:
     """Run the checks on one channel (its ``stream`` in the model's unit) and mark ``grid``.
 
     ``gap`` is the resampler's gap mask of the channel; ``offset`` shifts the stream's time
-    onto the grid.
+    onto the grid; ``angle``: the channel is wrapped to (-pi, pi], so its steps are too;
+    ``start``: the grid time from which the channel is expected (default: its first sample,
+    so a gap before it is not a dropout).
     """
     t = stream.time + offset
     x = stream.values
-    invalid = np.zeros(len(grid), dtype=bool)
+    checks: dict[str, np.ndarray] = {}
     reasons: dict[str, float] = {}
-    seen = grid >= (t[0] if len(t) else np.inf)
+    seen = grid >= (start if start is not None else t[0] if len(t) else np.inf)
     drop = gap & seen
     if drop.any():
         reasons["dropout"] = float(grid[np.argmax(drop)])
-        invalid |= drop
+        checks["dropout"] = drop
 
     def mark_samples(bad: np.ndarray, why: str) -> None:
         if not bad.any():
@@ -110,22 +115,33 @@ def check_channel(
         # a bad sample stays shown until the next sample: mark the grid while it is shown
         idx = np.searchsorted(t, grid, side="right") - 1
         ok = idx >= 0
-        invalid[ok] |= bad[idx[ok]]
+        mark = np.zeros(len(grid), dtype=bool)
+        mark[ok] = bad[idx[ok]]
+        checks[why] = mark
 
     if value_range is not None and len(x):
         lo, hi = value_range
         mark_samples((x < lo) | (x > hi), "out_of_range")
     if max_rate is not None and len(x) > 1:
-        rate = np.abs(np.diff(x)) / np.diff(t)
+        step = np.diff(x)
+        if angle:
+            step = np.angle(np.exp(1j * step))
+        rate = np.abs(step) / np.diff(t)
         mark_samples(np.concatenate(([False], rate > max_rate)), "rate_jump")
+    still = np.zeros(len(grid), dtype=bool)
     for a, b in frozen_runs(Stream(stream.name, t, x), frozen):
         w = (grid >= a - 1e-9) & (grid <= b + 1e-9)
         if w.any():
             reasons.setdefault("frozen", a)
-            invalid |= w
+            still |= w
         # the grid after the run's last sample keeps showing it until the next sample
         nxt = t[t > b]
         tail = (grid > b) & (grid < (nxt[0] if len(nxt) else np.inf))
-        invalid |= tail & (grid >= a)
+        still |= tail & (grid >= a)
+    if still.any():
+        checks["frozen"] = still
+    invalid = np.zeros(len(grid), dtype=bool)
+    for mark in checks.values():
+        invalid |= mark
     share = float(invalid[seen].mean()) if seen.any() else 1.0
-    return ChannelValidity(variable, column, invalid, reasons, share, share > FAILED_SHARE)
+    return ChannelValidity(variable, column, invalid, reasons, share, share > FAILED_SHARE, checks)

@@ -29,7 +29,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 from scipy.signal import lfilter
@@ -243,6 +244,9 @@ class RunDetection:
     detection_time: float | None
     false_alarms: int
     false_alarm_window: float  #: seconds in which an alarm is false: settling to onset (or end)
+    #: data-validity alarms (testbed.run.validity.ValidityAlarm), counted in the detection
+    #: time and the false alarms like residual alarms
+    validity: tuple[Any, ...] = ()
 
     @property
     def detected(self) -> bool:
@@ -258,6 +262,18 @@ class RunDetection:
     def false_alarms_per_hour(self) -> float:
         w = self.false_alarm_window
         return self.false_alarms / (w / 3600.0) if w > 0 else 0.0
+
+    def with_validity(self, alarms: Sequence[Any]) -> RunDetection:
+        """This detection with the data-validity ``alarms`` scored in: the first alarm from the
+        onset on, of a residual or a check, is the detection; every one before it is false."""
+        firsts = [a.first_alarm_after_onset for a in alarms if a.first_alarm_after_onset is not None]
+        times = [t for t in (self.detection_time, *firsts) if t is not None]
+        return replace(
+            self,
+            validity=(*self.validity, *alarms),
+            detection_time=min(times) if times and self.onset is not None else None,
+            false_alarms=self.false_alarms + sum(a.false_alarms for a in alarms),
+        )
 
     def by_name(self) -> dict[str, ResidualDetection]:
         return {r.name: r for r in self.residuals}

@@ -2,7 +2,7 @@
 
     scenario --build_fdi--> model, binding, bank (perturbed parameters)
              --calibrate (cached)--> thresholds + numerical fault sensitivity
-             --fly--> FlightLog --bank--> residuals --detect--> alarms
+             --fly--> FlightLog --validity--> checked log --bank--> residuals --detect--> alarms
              --isolate--> candidates --score--> RunResult (summary, time series, plot)
 
 Seeds: the root seed (the scenario's, or ``seed=``) spawns, with ``SeedSequence``, the FDI
@@ -40,6 +40,7 @@ from .estimation import (
 from .isolation import Hypothesis, Isolation, hypotheses, isolate, isolation_verdict
 from .sensitivity import direction_consistent, emulate, first_responders, one_way, prebuild
 from .sequential import identify_unit
+from .validity import FlightValidity, cleaned, monitor, validity_isolation
 
 Progress = Callable[[str], None]
 
@@ -60,6 +61,7 @@ class RunResult:
     detection: RunDetection | None = None
     isolation: Isolation | None = None
     estimation: EstimatedIsolation | None = None  #: the fault estimates behind the isolation
+    validity: FlightValidity | None = None  #: the data-validity monitor's findings
     hypotheses: tuple[Hypothesis, ...] = ()
     failure: str | None = None  #: why the run could not be scored (divergence)
     timings: dict[str, float] = field(default_factory=dict)
@@ -294,13 +296,18 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
     """Residuals, detection and isolation of ``result.log`` against ``cal``: the one scoring
     path of single runs and campaign runs.
 
-    Isolation: the structural rules with the numerical fault sensitivity of the calibration
+    Data validity (:mod:`testbed.run.validity`) checks every sensor channel first; its alarms
+    count as detections (or false alarms), the samples it marks are left out of the residuals,
+    and an alarm isolates to its sensor (rule ``validity``). Otherwise isolation: the structural rules with the numerical fault sensitivity of the calibration
     (the first responders of each hypothesis and the direction in which they moved), then
     fault estimation over the structurally consistent hypotheses after the first alarm
     (:mod:`testbed.run.estimation`), which names one when the data support one.
     """
-    fdi, scenario, log = result.fdi, result.scenario, result.log
-    assert log is not None
+    fdi, scenario = result.fdi, result.scenario
+    assert result.log is not None
+    # data validity first: the samples it marks are NaN in the log the bank reads
+    result.validity = monitor(fdi, result.log, onset=scenario.onset)
+    log = cleaned(result.log, result.validity)
     policy = scenario.fdi.thresholds
     if policy.sequential is not None:
         from .sequential import SequentialCalibration, detect_sequential, flight_frames
@@ -320,8 +327,12 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
         result.flags = {}
     else:
         evaluate_and_detect(result, fdi, cal, scenario, log)
-    det = result.detection
-    assert det is not None
+    assert result.detection is not None
+    det = result.detection = result.detection.with_validity(result.validity.alarms)
+    by_validity = validity_isolation(result.validity.alarms, result.hypotheses)
+    if by_validity is not None:  # a failed sensor is named by its own check: nothing to estimate
+        result.isolation, result.estimation = by_validity, None
+        return
     first = first_responders(cal.sensitivity)
     observed = observed_signs(log.time, result.residuals, cal, det)
     ways = one_way(fdi)
