@@ -65,9 +65,10 @@ class Row:
     detected: bool | None = None
     detection_time_s: float | None = None
     detection_delay_s: float | None = None
-    false_alarms: int | None = None  #: alarms (rising edges, all residuals) before the onset
+    false_alarms: int | None = None  #: alarms (rising edges, residuals and validity checks) before onset
     first_false_alarm_s: float | None = None
     triggered: tuple[str, ...] = ()  #: residuals that alarmed, in order of first alarm
+    validity: tuple[str, ...] = ()  #: data-validity alarms, "validity:<check>:<sensor>", by first alarm
     injected: tuple[str, ...] = ()  #: hypotheses of the injected fault
     injected_components: tuple[str, ...] = ()
     candidates: tuple[str, ...] = ()  #: diagnosed hypotheses
@@ -178,9 +179,10 @@ ROW_FIELDS: dict[str, tuple[str, str]] = {
     "detected": ("-", "an alarm from the onset on (faulty runs)"),
     "detection_time_s": ("s", "first alarm from the onset on"),
     "detection_delay_s": ("s", "detection time minus onset"),
-    "false_alarms": ("1", "alarms (rising edges, all residuals) before the onset"),
+    "false_alarms": ("1", "alarms (rising edges, all residuals and validity checks) before the onset"),
     "first_false_alarm_s": ("s", "first false alarm"),
     "triggered": ("-", "residuals that alarmed, in order of first alarm"),
+    "validity": ("-", "data-validity alarms validity:<check>:<sensor>, in order of first alarm"),
     "injected": ("-", "isolation hypotheses of the injected fault"),
     "injected_components": ("-", "components of the injected fault"),
     "candidates": ("-", "diagnosed hypotheses"),
@@ -312,7 +314,10 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
     by_name = {h.name: h for h in result.hypotheses}
     verdict = result.verdict()
     false_times = [
-        t for d in det.residuals for t in d.alarm_times if det.onset is None or t < det.onset - 1e-9
+        t
+        for d in (*det.residuals, *det.validity)
+        for t in d.alarm_times
+        if det.onset is None or t < det.onset - 1e-9
     ]
     trig = sorted(
         (d for d in det.residuals if d.first_alarm is not None), key=lambda d: (d.first_alarm, d.name)
@@ -329,6 +334,7 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
         false_alarms=det.false_alarms,
         first_false_alarm_s=min(false_times) if false_times else None,
         triggered=tuple(d.name for d in trig),
+        validity=tuple(f"{a.kind}:{a.channel}" for a in det.validity),
         injected=tuple(injected),
         injected_components=tuple(sorted({by_name[h].component for h in injected if h in by_name})),
         candidates=iso.candidates,

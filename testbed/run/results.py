@@ -95,6 +95,8 @@ def summary(result: RunResult) -> dict[str, Any]:
     out["detection_delay_s"] = _r(det.detection_delay)
     out["false_alarms"] = det.false_alarms
     out["false_alarms_per_hour"] = _r(det.false_alarms_per_hour, 2)
+    # data-validity alarms (testbed.run.validity): one per check and sensor that fired
+    out["validity"] = [a.to_json() for a in det.validity]
     onset = sc.onset
     out["isolation"] = {
         "candidates": list(iso.equations),
@@ -278,6 +280,11 @@ def human_summary(s: dict[str, Any]) -> str:
     elif s["faults"]:
         lines.append("  NOT detected")
     lines.append(f"  false alarms: {s['false_alarms']} ({s['false_alarms_per_hour']:.1f} per hour)")
+    for a in s.get("validity", []):
+        false = f", {a['false_alarms']} before the onset" if a["false_alarms"] else ""
+        lines.append(
+            f"  data validity: {a['kind']} on sensor {a['sensor']} at {a['first_alarm_s']:.2f} s{false}"
+        )
     trig = [r for r in s["residuals"] if r["first_alarm_s"] is not None]
     if trig:
         lines.append("  triggered residuals:")

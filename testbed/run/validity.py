@@ -137,7 +137,9 @@ def gap_mask(t: np.ndarray, grid: np.ndarray, limit: float) -> np.ndarray:
     return (idx < 0) | (age > limit + 1e-9)
 
 
-def _alarms(check: str, channel: str, time: np.ndarray, mark: np.ndarray, onset: float | None) -> ValidityAlarm:
+def _alarms(
+    check: str, channel: str, time: np.ndarray, mark: np.ndarray, onset: float | None
+) -> ValidityAlarm:
     times = tuple(round(float(t), 6) for t in time[rising_edges(mark)])
     after = [t for t in times if onset is not None and t >= onset - 1e-9]
     return ValidityAlarm(
