@@ -183,7 +183,7 @@ validity:
     T_m: {range: [233.15, 358.15], max_rate: 50.0}
     # total pressure: static range plus the dynamic pressure at 100 m/s (6.1 kPa); a gust of
     # 20 m/s^2 at 30 m/s changes it by 720 Pa/s (noise: 2800)
-    Pt_m: {range: [1000.0, 127000.0], max_rate: 10000.0}
+    Pt_m: {range: [1000.0, 127000.0], max_rate: 5000.0}
     # vanes: +-90 deg of travel; gust-driven angle rates < 15 rad/s (noise: 3.7)
     alpha_m: {range: [-1.5708, 1.5708], max_rate: 20.0}
     beta_m: {range: [-1.5708, 1.5708], max_rate: 20.0}

@@ -58,6 +58,6 @@ validity:
     V_mot_m: {range: [-1.0, 60.0]}
     I_mot_m: {range: [-5.0, 120.0]}
     P_bar: {range: [1000.0, 120000.0], max_rate: 10000.0}
-    Pt_m: {range: [1000.0, 127000.0], max_rate: 10000.0}
+    Pt_m: {range: [1000.0, 127000.0], max_rate: 5000.0}
     T_m: {range: [233.15, 358.15], max_rate: 50.0}
     z_gps: {range: [-500.0, 18000.0], max_rate: 50.0}

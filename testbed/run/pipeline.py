@@ -298,7 +298,9 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
 
     Data validity (:mod:`testbed.run.validity`) checks every sensor channel first; its alarms
     count as detections (or false alarms), the samples it marks are left out of the residuals,
-    and an alarm isolates to its sensor (rule ``validity``). Otherwise isolation: the structural rules with the numerical fault sensitivity of the calibration
+    and an alarm isolates to its sensor (rule ``validity``, over the isolation below).
+
+    Isolation: the structural rules with the numerical fault sensitivity of the calibration
     (the first responders of each hypothesis and the direction in which they moved), then
     fault estimation over the structurally consistent hypotheses after the first alarm
     (:mod:`testbed.run.estimation`), which names one when the data support one.
@@ -329,10 +331,6 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
         evaluate_and_detect(result, fdi, cal, scenario, log)
     assert result.detection is not None
     det = result.detection = result.detection.with_validity(result.validity.alarms)
-    by_validity = validity_isolation(result.validity.alarms, result.hypotheses)
-    if by_validity is not None:  # a failed sensor is named by its own check: nothing to estimate
-        result.isolation, result.estimation = by_validity, None
-        return
     first = first_responders(cal.sensitivity)
     observed = observed_signs(log.time, result.residuals, cal, det)
     ways = one_way(fdi)
@@ -346,7 +344,11 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
     )
     result.estimation = estimate_isolation(fdi, log, cal, first_alarms, result.hypotheses, structural)
     result.isolation = result.estimation.isolation
-    if result.estimation.note and result.estimation.note != "no alarm":
+    # a sensor whose own check fired is named by it (the estimates stay in the result)
+    by_validity = validity_isolation(result.validity.alarms, result.hypotheses)
+    if by_validity is not None:
+        result.isolation = by_validity
+    elif result.estimation.note and result.estimation.note != "no alarm":
         result.warnings.append(f"isolation by fault estimation not used: {result.estimation.note}")
 
 

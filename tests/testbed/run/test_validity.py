@@ -45,8 +45,12 @@ def unit() -> tuple[Scenario, FdiSetup, Calibration]:
     return base, fdi, cal
 
 
-def _scored(unit: tuple[Scenario, FdiSetup, Calibration], fault: FaultSpec | None) -> RunResult:
-    base, fdi, cal = unit
+def _scored(
+    unit: tuple[Scenario, FdiSetup, Calibration], fault: FaultSpec | None, fdi: FdiSetup | None = None
+) -> RunResult:
+    """The flight with ``fault`` scored by the unit (``fdi``: another FDI setup of it)."""
+    base, own, cal = unit
+    fdi = fdi or own
     sc = replace(base, truth=replace(base.truth, faults=(fault,) if fault else ()))
     result = RunResult(
         scenario=sc,
@@ -112,7 +116,7 @@ def test_each_check_alarms_on_its_sensor(unit: tuple[Scenario, FdiSetup, Calibra
     assert det.detected and det.detection_time <= alarm.first_alarm
     # isolated to that sensor, and the run's verdict says so
     assert iso.rule == "validity" and iso.candidates == (f"sensor:{channel}",)
-    assert iso.time == alarm.first_alarm and result.estimation is None
+    assert iso.time == alarm.first_alarm
     assert result.verdict()["isolation"]["correct"]
     # every residual that reads the channel (its sensor equation is in the residual's set) is
     # left out wherever the channel is marked invalid
@@ -150,15 +154,10 @@ def test_a_validity_alarm_on_a_fault_free_flight_is_a_false_alarm(
     unit: tuple[Scenario, FdiSetup, Calibration],
 ) -> None:
     # a thermometer range that excludes the day's 288 K: every reading is out of range
-    base, fdi, cal = unit
+    fdi = unit[1]
     v = fdi.declared.validity
     tight = replace(v, channels={**v.channels, "T_m": replace(v.channels["T_m"], range=(233.15, 287.0))})
-    result = RunResult(
-        scenario=base, seeds=SEEDS, fdi=replace(fdi, declared=replace(fdi.declared, validity=tight)),
-        calibration=cal, log=None, hypotheses=hypotheses(fdi.model, fdi.declared),
-    )  # fmt: skip
-    result.log = fly(base, SEEDS["flight"])
-    score_flight(result, cal)
+    result = _scored(unit, None, replace(fdi, declared=replace(fdi.declared, validity=tight)))
     det = result.detection
     assert det is not None
     (alarm,) = det.validity
