@@ -8,11 +8,11 @@
 # All values SI: m, s, rad, m/s, Pa, A, V.
 name: sensor_suite_mc_seq
 description: >
-  One of sixteen faults at an onset between 20 and 32 s of the 40 s Sec. V-C flight: blade
-  damage (20-50 %), winding resistance +100-200 %, the elevator stuck, gyro biases of
+  One of seventeen faults at an onset between 20 and 32 s of the 40 s Sec. V-C flight: blade
+  damage (20-50 %), winding resistance +100-200 %, the elevator stuck where it is, gyro biases of
   0.02 rad/s on p, q and r, accelerometer biases of 0.3 m/s^2 on x and z, a heading bias of
   5 deg, a barometer drift of 1.2 Pa/s (0.1 m/s of indicated altitude), a GPS altitude jump of
-  10 m, a Pitot bias of -25 Pa (airspeed reading about 0.9 of the truth at 15 m/s) or +50,
+  10 m, the GPS receiver frozen (every output held), a Pitot bias of -25 Pa (airspeed reading about 0.9 of the truth at 15 m/s) or +50,
   +100, +150 Pa, a current-sensor bias of +2-4 A and gain error of -10 %, a voltage gain
   error of -5 %, the rpm sensor dropping out; plus fault-free runs. Four FDI units (parameters
   off by up to 10 %) calibrated on 16 dispersed fault-free flights each; light turbulence, a
@@ -31,7 +31,7 @@ calibration:
 faults:
   - {kind: propeller_damage, target: propeller, magnitude: {uniform: [0.2, 0.5]}, onset: {uniform: [20.0, 32.0]}}
   - {kind: motor_resistance, target: motor, magnitude: {uniform: [1.0, 2.0]}, onset: {uniform: [20.0, 32.0]}}
-  - {kind: surface_stuck, target: elevator, magnitude: {uniform: [-0.05, 0.05]}, onset: {uniform: [20.0, 32.0]}}
+  - {kind: surface_stuck, target: elevator, onset: {uniform: [20.0, 32.0]}}              # held where it is
   - {kind: sensor_bias, target: p_m, magnitude: 0.02, onset: {uniform: [20.0, 32.0]}}
   - {kind: sensor_bias, target: q_m, magnitude: 0.02, onset: {uniform: [20.0, 32.0]}}
   - {kind: sensor_bias, target: r_m, magnitude: 0.02, onset: {uniform: [20.0, 32.0]}}
@@ -40,6 +40,7 @@ faults:
   - {kind: sensor_bias, target: psi_m, magnitude: 0.0873, onset: {uniform: [20.0, 32.0]}}
   - {kind: sensor_drift, target: P_bar, magnitude: 1.2, onset: {uniform: [20.0, 32.0]}}
   - {kind: sensor_bias, target: z_gps, magnitude: 10.0, onset: {uniform: [20.0, 32.0]}}
+  - {kind: sensor_stuck, target: gps, onset: {uniform: [20.0, 32.0]}}                     # every GPS output frozen
   - {kind: sensor_bias, target: Pt_m, magnitude: [-25.0, 50.0, 100.0, 150.0], onset: {uniform: [20.0, 32.0]}}
   - {kind: sensor_bias, target: I_mot_m, magnitude: {uniform: [2.0, 4.0]}, onset: {uniform: [20.0, 32.0]}}
   - {kind: sensor_scale, target: I_mot_m, magnitude: -0.1, onset: {uniform: [20.0, 32.0]}}

@@ -105,7 +105,8 @@ class FaultFamily:
     kind, target
         As in a scenario's ``faults`` entry (:class:`~testbed.truth.FaultSpec`).
     magnitude
-        In the kind's unit (propeller_damage: loss fraction of C_T and C_P).
+        In the kind's unit (propeller_damage: loss fraction of C_T and C_P); left out for a
+        kind that may hold its value at the onset (``sensor_stuck``, ``surface_stuck``).
     onset
         Fault start [s] on the log clock; it must lie after the FDI settling and tare
         windows and inside the flight.
@@ -119,8 +120,8 @@ class FaultFamily:
     __pydantic_config__ = CONFIG
     kind: str
     target: str
-    magnitude: DispersionField
     onset: DispersionField
+    magnitude: DispersionField | None = None
     profile: Profile = field(default_factory=Profile)
     weight: Annotated[float, Spec(gt=0, doc="relative probability among the families")] = 1.0
     bins: tuple[float, ...] | None = None
@@ -128,7 +129,12 @@ class FaultFamily:
     def __post_init__(self) -> None:
         fault_class(self.kind)
         check_fields(self)
-        for name in ("magnitude", "onset"):
+        if self.magnitude is None:
+            try:
+                FaultSpec(self.kind, self.target, start=0.0, magnitude=None, profile=self.profile)
+            except FieldError as exc:
+                raise fail(self, "magnitude", exc.reason) from None
+        for name in ("magnitude", "onset") if self.magnitude is not None else ("onset",):
             for i, v in enumerate(getattr(self, name).values()):
                 if isinstance(v, str):
                     raise fail(
@@ -139,7 +145,7 @@ class FaultFamily:
         onsets = [float(t) for t in self.onset.values()]
         if min(onsets) < 0:
             raise fail(self, "onset", f"must be >= 0, got {min(onsets):g}")
-        for x in self.magnitude.values():
+        for x in self.magnitude.values() if self.magnitude is not None else ():
             try:
                 FaultSpec(self.kind, self.target, start=min(onsets), magnitude=float(x), profile=self.profile)
             except FieldError as exc:
@@ -153,14 +159,15 @@ class FaultFamily:
     def label(self) -> str:
         return f"{self.kind}:{self.target}"
 
-    def spec(self, magnitude: float, onset: float) -> FaultSpec:
+    def spec(self, magnitude: float | None, onset: float) -> FaultSpec:
         return FaultSpec(
             kind=self.kind, target=self.target, start=onset, magnitude=magnitude, profile=self.profile
         )
 
     def magnitude_bins(self) -> tuple[tuple[float, float], ...]:
-        """Closed-open magnitude bins ``[lo, hi)`` (the last one closed)."""
-        return dispersion_bins(self.magnitude, self.bins)
+        """Closed-open magnitude bins ``[lo, hi)`` (the last one closed); none for a fault
+        without a magnitude (a stuck sensor or surface held where it is)."""
+        return dispersion_bins(self.magnitude, self.bins) if self.magnitude is not None else ()
 
 
 def _numbers(obj: Any, name: str, lo: float, hi: float, what: str) -> tuple[float, ...]:
@@ -502,7 +509,7 @@ class Campaign:
         if group == "faulty":
             w = np.cumsum([f.weight for f in self.faults])
             family = self.faults[min(int(np.searchsorted(w, u["family"] * w[-1], side="right")), len(w) - 1)]
-            magnitude = number(family.magnitude, u["magnitude"])
+            magnitude = number(family.magnitude, u["magnitude"]) if family.magnitude is not None else None
             onset = number(family.onset, u["onset"])
         wind = None
         if d.wind is not None:
@@ -551,7 +558,7 @@ class Campaign:
             )
         faults: tuple[FaultSpec, ...] = ()
         if draw.family is not None:
-            assert draw.magnitude is not None and draw.onset is not None
+            assert draw.onset is not None
             faults = (draw.family.spec(draw.magnitude, draw.onset),)
         changes["faults"] = faults
         return replace(
@@ -606,7 +613,7 @@ def family_from_dict(d: dict[str, Any]) -> FaultFamily:
     return FaultFamily(
         kind=d["kind"],
         target=d["target"],
-        magnitude=dispersion_from_dict(d["magnitude"]),
+        magnitude=dispersion_from_dict(d["magnitude"]) if d.get("magnitude") is not None else None,
         onset=dispersion_from_dict(d["onset"]),
         profile=Profile(**d["profile"]),
         weight=float(d["weight"]),

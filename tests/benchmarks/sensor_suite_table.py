@@ -1,10 +1,9 @@
 """The per-fault table of docs/sensor_faults.md from a finished campaign (a measurement).
 
 For each fault family of the campaign: the residuals of the FDI unit's bank whose fault set
-holds the family's equation (structural sensitivity), the data-validity checks that fired,
-P_D (Wilson 95 %), P_D within 5 s of the onset, the median delay, and, over the detected runs,
-how often the isolation set holds the injected sensor or component and how often it names it
-alone (component level).
+holds the family's equation (structural sensitivity), P_D (Wilson 95 %), P_D within 5 s of the onset, the median delay, and, over the detected runs,
+how often the isolation set holds the injected sensor or component and how often it names
+only it (component level; a fault of every GPS output counts every GPS channel as it).
 
     python tests/benchmarks/sensor_suite_table.py RESULTS_FOLDER
 """
@@ -48,22 +47,23 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|")
     for family, g in rows[(rows.group == "faulty") & (rows.status == "ok")].groupby("family", sort=False):
         kind, target = family.split(":", 1)
-        if target in binding.sensors:
-            eqs = {binding.sensors[target].equation}
-            truth = f"sensor:{target}"
+        channels = [ch for ch in binding.sensors if ch == target or ch.endswith(f"_{target}")]
+        if channels:  # a channel, or a sensor by name (gps: every GPS channel)
+            eqs = {binding.sensors[ch].equation for ch in channels}
+            truths = {f"sensor:{ch}" for ch in channels}
         else:
             comp = next((c for c in binding.components.values() if any(target in t for t in c.faults.values())), None)
             eqs = set(comp.equations) if comp is not None else set()
-            truth = next((n for n, c in binding.components.items() if c is comp), target)
+            truths = {next((n for n, c in binding.components.items() if c is comp), target)}
         seeing = [r["name"] for r in bank["generators"] if eqs & set(r["faults"])]
-        mags = sorted({round(float(m), 4) for m in g.magnitude})
-        mag = f"{mags[0]:g}" if len(mags) == 1 else f"{mags[0]:g} to {mags[-1]:g}"
+        mags = sorted({round(float(m), 4) for m in g.magnitude if m == m})
+        mag = "held" if not mags else f"{mags[0]:g}" if len(mags) == 1 else f"{mags[0]:g} to {mags[-1]:g}"
         n = len(g)
         det = g[g.detected.astype(bool)]
         fast = int((det.detection_delay_s <= 5.0).sum())
         delay = float(np.median(det.detection_delay_s)) if len(det) else float("nan")
-        holds = sum(truth in list(c) for c in det.candidates)
-        alone = sum(list(c) == [truth] for c in det.candidates)
+        holds = sum(bool(truths & set(c)) for c in det.candidates)
+        alone = sum(len(c) > 0 and set(c) <= truths for c in det.candidates)
         print(
             f"| {kind} {target} | {mag} | {len(seeing)} | {_fmt(len(det), n)} | {_fmt(fast, n)} | "
             f"{delay:.2f} | {_fmt(holds, len(det))} | {_fmt(alone, len(det))} |"

@@ -103,6 +103,22 @@ def test_magnitude_outside_the_fault_kind_range() -> None:
     assert msg.startswith("c.yaml:8: faults[0].magnitude:") and "<= 0.99" in msg
 
 
+def test_a_family_without_magnitude_holds_its_value_where_the_kind_allows() -> None:
+    held = MINIMAL.replace(
+        "  - kind: propeller_damage\n    magnitude: [0.1, 0.3]\n",
+        "  - kind: sensor_stuck\n    target: lat_gps\n",
+    )
+    c = parse(held)
+    (fam,) = c.faults
+    assert fam.magnitude is None and fam.magnitude_bins() == ()
+    d = c.draw("faulty", 0)
+    assert d.magnitude is None
+    (spec,) = c.scenario(d).truth.faults
+    assert (spec.kind, spec.target, spec.magnitude) == ("sensor_stuck", "lat_gps", None)
+    msg = error(MINIMAL.replace("    magnitude: [0.1, 0.3]\n", ""))
+    assert msg.startswith("c.yaml:7: faults[0]") and "needs a magnitude" in msg
+
+
 def test_unknown_fault_kind_and_turbulence_level() -> None:
     assert "did you mean 'propeller_damage'" in error(
         MINIMAL.replace("kind: propeller_damage", "kind: propeller_damag")
