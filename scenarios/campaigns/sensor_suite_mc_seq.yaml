@@ -12,8 +12,8 @@ description: >
   damage (20-50 %), winding resistance +100-200 %, the elevator stuck where it is, gyro biases of
   0.02 rad/s on p, q and r, accelerometer biases of 0.3 m/s^2 on x and z, a heading bias of
   5 deg, a barometer drift of 1.2 Pa/s (0.1 m/s of indicated altitude), a GPS altitude jump of
-  10 m, the GPS receiver frozen (every output held), a Pitot bias of -25 Pa (airspeed reading about 0.9 of the truth at 15 m/s) or +50,
-  +100, +150 Pa, a current-sensor bias of +2-4 A and gain error of -10 %, a voltage gain
+  10 m, the GPS receiver frozen (every output held), a Pitot bias of -25 Pa (an airspeed
+  reading about 0.9 of the truth at 15 m/s) or +50, +100, +150 Pa, a current-sensor bias of +2-4 A and gain error of -10 %, a voltage gain
   error of -5 %, the rpm sensor dropping out; plus fault-free runs. Four FDI units (parameters
   off by up to 10 %) calibrated on 16 dispersed fault-free flights each; light turbulence, a
   mean wind of 0-3 m/s and sensor turn-on biases scaled by 0.5-1.5, as in mixed_faults_mc; sequential tests set for 0.1 false alarms per flight hour.
