@@ -378,6 +378,11 @@ class FaultFit:
         Sensor -> (the signals it feeds, its turn-on bias standard deviation): biases present
         over the whole flight, fitted with every hypothesis under their Gaussian prior (module
         docstring).
+    settle
+        When given, the bank is evaluated from ``settle`` seconds before the reference window
+        instead of from the flight's start (its states start mid-envelope and settle; a
+        constant offset they leave is tared): the cost of a fit no longer grows with the
+        time flown before the alarm.
     """
 
     def __init__(
@@ -396,6 +401,7 @@ class FaultFit:
         correlation: ResidualCorrelation | None = None,
         changes: Mapping[str, float] | None = None,
         nuisance: Mapping[str, tuple[Sequence[str], float]] | None = None,
+        settle: float | None = None,
     ) -> None:
         t = np.asarray(time, dtype=float)
         self.changes = dict(changes or {})
@@ -403,6 +409,10 @@ class FaultFit:
         if not (start < end):
             raise AnalysisError(f"fault estimation: empty window [{start}, {end}]")
         keep = t <= end
+        if settle is not None:  # the bank starts this long before the reference window
+            keep &= t >= onset - reference - settle
+        self.keep = keep
+        self._targets: dict[tuple[str, str, tuple[str, ...]], tuple[str, ...]] = {}
         self.bank = bank
         self.time = t[keep]
         self.signals = {k: np.asarray(v, dtype=float)[keep] for k, v in signals.items() if k in bank.inputs}
@@ -463,6 +473,13 @@ class FaultFit:
         changes = {**self.changes, **(changes or {})}
         res = bank.run(self.time, signals, changes_from=(self.onset, changes) if changes else None)
         return {n: np.asarray(res.residuals[n], dtype=float) for n in bank.names}
+
+    def targets_of(self, model: FaultModel) -> tuple[str, ...]:
+        """``model.resolve(bank)``, once per model."""
+        key = (model.hypothesis, model.kind, model.targets)
+        if key not in self._targets:
+            self._targets[key] = model.resolve(self.bank)
+        return self._targets[key]
 
     def _retared(self, raw: Mapping[str, np.ndarray]) -> np.ndarray:
         """Weighted residuals of the fit window tared on their own reference means."""
@@ -581,7 +598,7 @@ class FaultFit:
     ) -> tuple[FaultEstimate, np.ndarray]:
         """Fit ``model``; the nuisance biases' effect is taken at the fitted fault when
         ``local`` (one bank run per nuisance sensor), else on the fault-free bank."""
-        targets = model.resolve(self.bank)
+        targets = self.targets_of(model)
         lo, hi = model.bounds
         if model.kind == "constant":
             theta0 = float(np.mean([self.signals[v][self.k0] for v in targets]))

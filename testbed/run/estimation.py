@@ -86,6 +86,7 @@ MIN_WINDOW = 1.0  #: shortest fit window worth estimating on [s]
 DECIMATE = 5
 PSEUDO_ALARMS = 3  #: pseudo alarm times per calibration flight
 MIN_LEVEL = 10.0  #: the margin level never goes below this (2 log LR: odds of about 150:1)
+SETTLE = 10.0  #: the bank runs from this long before the reference window [s]
 
 
 def fault_models(fdi: FdiSetup) -> dict[str, tuple[FaultModel, ...]]:
@@ -302,7 +303,7 @@ def calibrate_estimation(
     for i, ta in enumerate(times):
         fit = FaultFit(
             fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, ta + WINDOW),
-            reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
+            reference=REFERENCE, settle=SETTLE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
             correlation=corr,
         )  # fmt: skip
         # fault-free: how decisively does noise alone pick a hypothesis?
@@ -337,10 +338,10 @@ def calibrate_estimation(
                 continue
             emulated = FaultFit(
                 fdi.bank, log.time, fsig, onset=ta - LEAD, window=(ta, ta + WINDOW),
-                reference=REFERENCE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
+                reference=REFERENCE, settle=SETTLE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
                 correlation=corr, changes=changes, nuisance=nuisance if source == "truth" else None,
             )  # fmt: skip
-            ranking = emulated.rank([m for g in pool for m in models[g]], iterations=3)
+            ranking = emulated.rank([m for g in pool for m in models[g]], iterations=3, local=0)
             ranked = ranking.estimates
             # by how much (scaled) the best wrong hypothesis beat the true one
             confident_error = ranking.margins()[h] if ranked[0].hypothesis != h else 0.0
@@ -384,10 +385,9 @@ def _alarms(x: np.ndarray, fit: FaultFit, c: Any, ta: float, angle: bool) -> boo
 def _run(
     bank: Any, fit: FaultFit, signals: Mapping[str, np.ndarray], changes: Mapping[str, float]
 ) -> dict[str, np.ndarray]:
-    keep = len(fit.time)
     res = bank.run(
         fit.time,
-        {k: np.asarray(v)[:keep] for k, v in signals.items() if k in bank.inputs},
+        {k: np.asarray(v)[fit.keep] for k, v in signals.items() if k in bank.inputs},
         changes_from=(fit.onset, changes) if changes else None,
     )
     return {n: np.asarray(res.residuals[n], dtype=float) for n in bank.names}
@@ -400,7 +400,7 @@ class _Linear:
     def __init__(self, fit: FaultFit, models: Sequence[FaultModel]) -> None:
         self.effects: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {}
         for m in models:
-            targets = m.resolve(fit.bank)
+            targets = fit.targets_of(m)
             if m.kind == "constant":
                 theta0 = float(np.mean([fit.signals[v][fit.k0] for v in targets]))
                 d0 = fit.evaluate(m, targets, theta0) - fit.base
@@ -519,7 +519,7 @@ def estimate_isolation(
     sig = fdi.binding.signals_from(log, fdi.bank.inputs)
     try:
         fit = FaultFit(
-            fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, t_end), reference=REFERENCE,
+            fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, t_end), reference=REFERENCE, settle=SETTLE,
             noise=_noise(cal), wrap=sorted(fdi.angle_residuals), decimate=DECIMATE,
             correlation=_correlation(cal), nuisance=turn_on_biases(fdi),
         )  # fmt: skip
