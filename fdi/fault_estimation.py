@@ -365,10 +365,6 @@ class FaultFit:
         Residuals that are differences of angles.
     decimate
         Fit every ``decimate``-th sample (the bank still runs at full rate).
-    tare
-        Residual -> its samples (on ``time``) to take the reference means from, instead of
-        this bank's: for data whose fault was emulated in the bank parameters, which apply
-        before the onset too.
     correlation
         The residuals' noise correlation; without it they count as independent.
     changes
@@ -397,7 +393,6 @@ class FaultFit:
         noise: Mapping[str, NoiseLevel],
         wrap: Sequence[str] = (),
         decimate: int = 5,
-        tare: Mapping[str, np.ndarray] | None = None,
         correlation: ResidualCorrelation | None = None,
         changes: Mapping[str, float] | None = None,
         nuisance: Mapping[str, tuple[Sequence[str], float]] | None = None,
@@ -436,7 +431,7 @@ class FaultFit:
             if lv is None or not (math.isfinite(lv.std) and lv.std > 0):
                 continue
             x = base[n]
-            c = (np.asarray(tare[n], dtype=float)[keep] if tare is not None else x)[ref]
+            c = x[ref]
             c = c[np.isfinite(c)]
             if len(c) == 0 or not np.isfinite(x[fit]).all():
                 continue
@@ -511,35 +506,32 @@ class FaultFit:
 
     def project(
         self, e: np.ndarray, g: np.ndarray | None = None, N: np.ndarray | None = None
-    ) -> tuple[np.ndarray, float, float, float]:
+    ) -> tuple[np.ndarray, float]:
         """``e`` with the nuisance biases (and a step ``delta`` along ``g``) fitted out, the
         minimiser of ``|e + g delta + N beta|^2 + |beta|^2`` (``N``: the nuisance columns
         where ``e`` was evaluated; default those of the fault-free bank).
 
-        Returns the fitted residual vector, the prior's cost ``|beta|^2``, ``delta`` and the
-        variance factor of ``delta`` (``1 / g'g`` without nuisance; inf without ``g``).
+        Returns the fitted residual vector and the prior's cost ``|beta|^2``; ``e`` and 0
+        without nuisance.
         """
         N = self.nuisance if N is None else N
+        if N.shape[1] == 0 or (g is not None and not float(g @ g) > 0):
+            return e, 0.0
         A = N if g is None else np.column_stack([g, N])
-        if A.shape[1] == 0 or (g is not None and not float(g @ g) > 0):
-            return e, 0.0, 0.0, (1.0 / float(g @ g) if g is not None and float(g @ g) > 0 else math.inf)
         prior = np.ones(A.shape[1])
         if g is not None:
             prior[0] = 0.0
         try:
-            Minv = np.linalg.inv(A.T @ A + np.diag(prior))
+            x = -np.linalg.solve(A.T @ A + np.diag(prior), A.T @ e)
         except np.linalg.LinAlgError:
-            return e, 0.0, 0.0, math.inf
-        x = -Minv @ (A.T @ e)
+            return e, 0.0
         beta = x[1:] if g is not None else x
-        if g is None:
-            return e + A @ x, float(beta @ beta), 0.0, math.inf
-        return e + A @ x, float(beta @ beta), float(x[0]), float(Minv[0, 0])
+        return e + A @ x, float(beta @ beta)
 
     def penalised(self, e: np.ndarray) -> float:
         """``min_beta |e + N beta|^2 + |beta|^2``: the cost of ``e`` with the nuisance biases
         fitted out (``e'e`` without nuisance)."""
-        fitted, prior, _, _ = self.project(e)
+        fitted, prior = self.project(e)
         return float(fitted @ fitted) + prior
 
     def vector(self, raw: Mapping[str, np.ndarray]) -> np.ndarray:
@@ -654,7 +646,7 @@ class FaultFit:
         # fault (a Pitot or barometer bias and blade damage both move the advance ratio), and
         # moves it too far where the bias effect is nonlinear: the estimate stays the
         # hypothesis's own fit, the cost (what ranks) is the one with the biases fitted out.
-        fitted, prior, _, _ = self.project(best_e, g, N)
+        fitted, prior = self.project(best_e, g, N)
         best_e = fitted
         cost = float(fitted @ fitted) + prior
         gg = float(g @ g)

@@ -28,9 +28,10 @@ no model by name; everything model-specific is read from here.
 from __future__ import annotations
 
 import fnmatch
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
@@ -393,6 +394,22 @@ class ModelBinding:
     def channels(self) -> dict[str, str]:
         """Known variable -> log channel."""
         return {v: s.channel for v, s in self.signals.items()}
+
+    def highlighted(self, names: Sequence[str], generators: Sequence[Any]) -> str | None:
+        """The highlighted residual among ``names`` (with their generators): the one with the
+        highlight's residual equation over its required equations whose MSO is closest to its
+        reference set; None without a highlight or a match."""
+        h = self.highlight
+        if h is None:
+            return None
+        ref = set(h.closest_to)
+        best, score = None, -1
+        for n, g in zip(names, generators, strict=True):
+            if g.residual == h.residual and set(h.requires) <= set(g.mso):
+                s = len(ref & set(g.mso)) - len(set(g.mso) - ref)
+                if s > score:
+                    best, score = n, s
+        return best
 
     def variables_of(self, channel: str) -> tuple[str, ...]:
         """The known variables fed by a log channel."""

@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from testbed.run.cache import current_umask
+from testbed.run.cache import current_umask, point_latest
 from testbed.tables import frame_table, write_parquet
 
 from .run import ReplayResult
@@ -265,14 +265,7 @@ def write_results(
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    latest = parent / "latest"
-    try:
-        link = parent / f".latest.{os.getpid()}"
-        link.unlink(missing_ok=True)
-        link.symlink_to(final.name)
-        os.replace(link, latest)
-    except OSError:
-        pass
+    point_latest(parent, final)
     return final
 
 

@@ -73,17 +73,7 @@ class ReplayUnit:
     @property
     def highlight_residual(self) -> str | None:
         """The binding's highlighted residual (as :class:`testbed.run.bank.FdiSetup` picks it)."""
-        h = self.declared.highlight
-        if h is None:
-            return None
-        ref = set(h.closest_to)
-        best, score = None, -1
-        for n, g in zip(self.names, self.generators, strict=True):
-            if g.residual == h.residual and set(h.requires) <= set(g.mso):
-                s = len(ref & set(g.mso)) - len(set(g.mso) - ref)
-                if s > score:
-                    best, score = n, s
-        return best
+        return self.declared.highlighted(self.names, self.generators)
 
     def bank_hash(self) -> str:
         payload = [(n, list(g.mso), g.residual) for n, g in zip(self.names, self.generators, strict=True)]

@@ -132,17 +132,7 @@ class FdiSetup:
     def highlight_residual(self) -> str | None:
         """The binding's highlighted residual: the generator with its residual equation over
         its required equations whose set is closest to its reference set."""
-        h = self.declared.highlight
-        if h is None:
-            return None
-        ref = set(h.closest_to)
-        best, score = None, -1
-        for n, g in zip(self.names, self.generators, strict=True):
-            if g.residual == h.residual and set(h.requires) <= set(g.mso):
-                s = len(ref & set(g.mso)) - len(set(g.mso) - ref)
-                if s > score:
-                    best, score = n, s
-        return best
+        return self.declared.highlighted(self.names, self.generators)
 
     @property
     def angle_residuals(self) -> frozenset[str]:

@@ -192,3 +192,16 @@ def all_generators(
         Path(tmp).unlink(missing_ok=True)
         raise
     return load_bank_spec(path, model)
+
+
+def point_latest(parent: Path, final: Path) -> None:
+    """Point ``parent/latest`` at the result folder ``final`` (a sibling), atomically; a
+    filesystem without symbolic links keeps no ``latest``."""
+    latest = parent / "latest"
+    try:
+        link = parent / f".latest.{os.getpid()}"
+        link.unlink(missing_ok=True)
+        link.symlink_to(final.name)
+        os.replace(link, latest)
+    except OSError:
+        pass

@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from .cache import current_umask
+from .cache import current_umask, point_latest
 from .pipeline import RunResult
 
 SUMMARY = "summary.json"
@@ -382,12 +382,5 @@ def write_results(result: RunResult, results: Path, *, plot: bool = True, run: s
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    latest = parent / "latest"
-    try:
-        link = parent / f".latest.{os.getpid()}"
-        link.unlink(missing_ok=True)
-        link.symlink_to(final.name)
-        os.replace(link, latest)
-    except OSError:
-        pass
+    point_latest(parent, final)
     return final
