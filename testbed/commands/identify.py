@@ -21,63 +21,7 @@ import numpy as np
 
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
-
-
-class TableLog:
-    """A flight log read from a table: ``time`` and channels by name (what the binding reads)."""
-
-    def __init__(self, path: Path, time: np.ndarray, columns: dict[str, np.ndarray]) -> None:
-        self.path = path
-        self.time = time
-        self._columns = columns
-
-    def __getitem__(self, name: str) -> np.ndarray:
-        return self._columns[name]
-
-    def __contains__(self, name: object) -> bool:
-        return name in self._columns
-
-    @property
-    def channels(self) -> list[str]:
-        return list(self._columns)
-
-
-#: Names of a log's time column [s], the outputs' own (``time_s``) first.
-TIME_COLUMNS = ("time_s", "t", "time")
-
-
-def read_table_log(path: Path) -> TableLog:
-    """A CSV or Parquet flight log (time column ``time_s``, ``t`` or ``time``, in seconds,
-    increasing).
-
-    Raises
-    ------
-    ScenarioError
-        Missing or unreadable file, no time column, a time that does not increase.
-    """
-    import pandas as pd
-
-    if not path.is_file():
-        raise ScenarioError(f"{path}: no such log file")
-    try:
-        df = pd.read_parquet(path) if path.suffix.lower() in (".parquet", ".pq") else pd.read_csv(path)
-    except Exception as exc:  # pandas and pyarrow raise many kinds; all mean "not a table"
-        raise ScenarioError(f"{path}: not a readable CSV or Parquet table ({type(exc).__name__})") from None
-    if df.index.name in TIME_COLUMNS:
-        df = df.reset_index()
-    col = next((c for c in TIME_COLUMNS if c in df.columns), None)
-    if col is None:
-        raise ScenarioError(
-            f"{path}: no time column 'time_s', 't' or 'time' [s]"
-            f"{did_you_mean('time_s', [str(c) for c in df.columns])}"
-        )
-    t = np.asarray(df[col], dtype=float)
-    if len(t) < 2 or not np.all(np.diff(t) > 0):
-        raise ScenarioError(f"{path}: column '{col}' must be at least two increasing times [s]")
-    cols = {
-        str(c): np.asarray(df[c], dtype=float) for c in df.columns if c != col and df[c].dtype.kind in "fiub"
-    }
-    return TableLog(path, t, cols)
+from testbed.signals.readers import TableLog, read_table_log
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

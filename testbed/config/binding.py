@@ -324,7 +324,7 @@ class LogMap:
 
     def check(self, model: StructuralModel, fail: Callable[[str, str], ScenarioError]) -> None:
         """Check every format against ``model`` (variables known, units convertible)."""
-        from testbed.replay.units import conversion, rate_of
+        from testbed.signals.units import conversion, rate_of
 
         knowns = tuple(model.knowns)
         sym = model.symbolic

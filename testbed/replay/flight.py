@@ -22,11 +22,10 @@ import numpy as np
 from fdi.errors import did_you_mean
 from testbed.config.binding import LogFormat, LogMap, LogSignal, LogTime, ModelBinding
 from testbed.errors import ScenarioError
-
-from .logs import RawLog, Stream, header, read_log
-from .resample import Resampled, resample, uniform_grid
-from .units import conversion, rate_of
-from .validity import ChannelValidity, check_channel
+from testbed.signals.readers import RawLog, Stream, header, read_log
+from testbed.signals.resample import Resampled, resample, uniform_grid
+from testbed.signals.units import conversion, rate_of
+from testbed.signals.validity import ChannelValidity, check_channel
 
 SUFFIX_READERS = {".csv": ("csv", "alfa"), ".parquet": ("parquet",), ".pq": ("parquet",), ".ulg": ("ulog",)}
 
@@ -141,7 +140,7 @@ def match_format(path: Path, logs: LogMap, explicit: str | None = None) -> str:
         if fmt.time.column not in cols:
             continue
         if fmt.reader == "alfa":
-            from .alfa import shape
+            from testbed.signals.alfa import shape
 
             if shape(cols) is None:
                 continue

@@ -2,7 +2,7 @@
 
 Every sensor channel that feeds the FDI unit (a bank input bound to a channel of the binding's
 ``sensors``) is checked on its own samples by the replay's monitor
-(:func:`testbed.replay.validity.check_channel`; one implementation for recorded and simulated
+(:func:`testbed.signals.validity.check_channel`; one implementation for recorded and simulated
 logs). The flight log holds each sensor at the log rate (zero-order hold), so the channel's
 own samples are taken back from it first (one per sensor period, :func:`sensor_stream`);
 missing (NaN) samples are left out, so a dropout is a gap of the resampler:
@@ -35,8 +35,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from testbed.replay.logs import Stream
-from testbed.replay.validity import ChannelValidity, check_channel
+from testbed.signals.readers import Stream
+from testbed.signals.validity import ChannelValidity, check_channel, gap_mask
 
 from .detection import rising_edges
 
@@ -118,23 +118,6 @@ def sensor_stream(log: FlightLog, channel: str) -> tuple[Stream, float]:
     first = np.flatnonzero(np.diff(k, prepend=k[0] - 1) != 0)
     first = first[np.isfinite(x[first])]
     return Stream(channel, t[first], x[first]), 1.0 / rate
-
-
-def gap_mask(t: np.ndarray, grid: np.ndarray, limit: float) -> np.ndarray:
-    """True on the grid where the last sample (at or before it) is older than ``limit`` [s],
-    or there is none yet: the resampler's gaps (:func:`testbed.replay.resample.resample`),
-    with the sensor's known period instead of the stream's median one.
-
-    Examples
-    --------
-    >>> gap_mask(np.array([0.0, 1.0, 5.0]), np.arange(7.0), 2.5).astype(int).tolist()
-    [0, 0, 0, 0, 1, 0, 0]
-    """
-    if len(t) == 0:
-        return np.ones(len(grid), dtype=bool)
-    idx = np.searchsorted(t, grid + 1e-9, side="right") - 1
-    age = grid - t[np.maximum(idx, 0)]
-    return (idx < 0) | (age > limit + 1e-9)
 
 
 def _alarms(

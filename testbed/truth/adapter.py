@@ -15,8 +15,7 @@ from pathlib import Path
 import jsbsim
 
 from testbed.errors import SimulationError
-
-from .units import FT, K_PER_RANKINE, KGM3_PER_SLUGFT3, N_PER_LBF, PA_PER_PSF, W_PER_FTLBFPS
+from testbed.signals.units import FT, K_PER_RANKINE, KGM3_PER_SLUGFT3, N_PER_LBF, PA_PER_PSF, W_PER_FTLBFPS
 
 #: Raw per-sample reads: (key, JSBSim property, factor to SI). Order is the log row layout.
 RAW_READS: tuple[tuple[str, str, float], ...] = (
@@ -260,7 +259,7 @@ class JSBSimAdapter:
     @property
     def mass(self) -> float:
         """Current mass [kg]."""
-        from .units import KG_PER_SLUG
+        from testbed.signals.units import KG_PER_SLUG
 
         return self.read("inertia/mass-slugs") * KG_PER_SLUG
 

@@ -46,6 +46,7 @@ import numpy as np
 
 from fdi.errors import did_you_mean
 from testbed.errors import SimulationError
+from testbed.signals.units import FT
 
 from .adapter import RAW_FACTORS, RAW_INDEX, RAW_KEYS, TURB_MILSPEC, WRITES, JSBSimAdapter, seed_for_jsbsim
 from .autopilot import (
@@ -63,7 +64,6 @@ from .log import Divergence, FaultTrace, FlightLog, Signals, Timings
 from .parameters import AircraftParameters, load_parameters, parameters_path
 from .sensors import SENSOR_TYPES
 from .sensors.base import SensorStream
-from .units import FT
 
 #: Healthy value of every physical-fault hook.
 HOOK_BASE = {k: 0.0 for k in WRITES}

@@ -6,8 +6,9 @@ states the models.
 
 from __future__ import annotations
 
+from testbed.signals.units import FT, KG_PER_SLUG, KGM3_PER_SLUGFT3, N_PER_LBF
+
 from .parameters import AircraftParameters
-from .units import FT, KG_PER_SLUG, KGM3_PER_SLUGFT3, N_PER_LBF
 from .xml_common import HEADER, OCV_KEYS, OCV_SOC, SURFACES, num
 
 

@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 from truth_flights import fly
 
+from testbed.signals.units import FT
 from testbed.truth import Command, Mission, TruthConfig, TruthModel, Turbulence, Wind
 from testbed.truth.adapter import MEAN_WIND, WRITES, JSBSimAdapter, seed_for_jsbsim
-from testbed.truth.units import FT
 
 INITIAL = dict(altitude=100.0, airspeed=15.0, heading=0.3, lat=0.6628, lon=0.4142, alpha=0.05, gamma=0.0)
 

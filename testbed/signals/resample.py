@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .logs import Stream
+from .streams import Stream
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,8 @@ import pandas as pd
 import pytest
 
 from testbed.errors import ScenarioError
-from testbed.replay.alfa import _qmul, euler_ned, scalar_part
-from testbed.replay.logs import read_log
+from testbed.signals.alfa import _qmul, euler_ned, scalar_part
+from testbed.signals.readers import read_log
 
 DATA = Path(__file__).resolve().parents[2] / "data" / "alfa"
 ENGINE = "carbonZ_2018-07-18-15-53-31_1_engine_failure"

@@ -1,7 +1,8 @@
-"""Units of logged columns: which strings name which unit, and the affine map between two.
+"""Units: the one table of the testbed, for logged columns and the truth model's JSBSim units.
 
 A log map (binding ``logs``) states the unit of each column; the model declares the unit of
-each variable. :func:`conversion` gives ``(factor, offset)`` with ``model = factor * log +
+each variable; JSBSim reports imperial units (``ft``, ``slug``, ``lbf``, ``psf``, Rankine),
+which the truth model converts with the constants below, read off the same table. :func:`conversion` gives ``(factor, offset)`` with ``model = factor * log +
 offset`` when both name the same quantity (``deg`` to ``rad``, ``cm/s`` to ``m/s``, ``degC``
 to ``K``), and None when they do not (``ft`` to ``m/s``): a log map that pairs them is refused
 when the binding is loaded. Unit strings are compared after removing spaces; ``-``, ``1`` and
@@ -65,6 +66,14 @@ UNITS: dict[str, tuple[str, float, float]] = {
     "W": ("power", 1.0, 0.0),
     "N": ("force", 1.0, 0.0),
     "kg/m^3": ("mass density", 1.0, 0.0),
+    # JSBSim's imperial units (NIST SP 811, appendix B)
+    "kg": ("mass", 1.0, 0.0),
+    "slug": ("mass", 14.593902937206364, 0.0),
+    "lbf": ("force", 4.4482216152605, 0.0),
+    "psf": ("pressure", 4.4482216152605 / 0.3048**2, 0.0),
+    "slug/ft^3": ("mass density", 14.593902937206364 / 0.3048**3, 0.0),
+    "R": ("temperature", 5.0 / 9.0, 0.0),
+    "ft*lbf/s": ("power", 4.4482216152605 * 0.3048, 0.0),
 }
 _ALIASES = {"-": "", "1": "", "knots": "kn", "kt": "kn", "degrees": "deg", "radians": "rad", "°": "deg"}
 
@@ -122,3 +131,28 @@ def rate_of(unit: str) -> str | None:
 def known(unit: str) -> bool:
     """Is ``unit`` in the table?"""
     return normalise(unit) in UNITS
+
+
+def si_factor(unit: str) -> float:
+    """The factor from ``unit`` to its SI unit (a table entry without an offset).
+
+    Examples
+    --------
+    >>> si_factor("ft")
+    0.3048
+    """
+    quantity, factor, offset = UNITS[normalise(unit)]
+    if offset:
+        raise ValueError(f"'{unit}' is an affine unit ({quantity}): use conversion()")
+    return factor
+
+
+# JSBSim's units in SI, for the truth model (from the table above)
+FT = si_factor("ft")  #: m per ft
+KG_PER_SLUG = si_factor("slug")
+N_PER_LBF = si_factor("lbf")
+PA_PER_PSF = si_factor("psf")
+KGM3_PER_SLUGFT3 = si_factor("slug/ft^3")
+W_PER_FTLBFPS = si_factor("ft*lbf/s")  #: W per ft lbf/s
+K_PER_RANKINE = si_factor("R")
+KTS = si_factor("kn")  #: m/s per knot

@@ -8,10 +8,10 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from testbed.replay.logs import Stream
-from testbed.replay.resample import resample, uniform_grid
-from testbed.replay.units import conversion, rate_of
-from testbed.replay.validity import check_channel, frozen_runs
+from testbed.signals.readers import Stream
+from testbed.signals.resample import resample, uniform_grid
+from testbed.signals.units import conversion, rate_of
+from testbed.signals.validity import check_channel, frozen_runs
 
 
 @settings(max_examples=60, deadline=None)

@@ -34,7 +34,7 @@ import numpy as np
 
 from testbed.errors import ScenarioError
 
-from .logs import RawLog, Stream, time_seconds
+from .streams import RawLog, Stream, time_seconds
 
 #: Transitions over which the first sign of the quaternion's scalar part is decided.
 FIRST_TRANSITIONS = 10

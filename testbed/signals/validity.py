@@ -27,7 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .logs import Stream
+from .streams import Stream
 
 #: Share of a channel's flight time marked invalid beyond which it is a failed sensor.
 FAILED_SHARE = 0.5
@@ -145,3 +145,20 @@ def check_channel(
         invalid |= mark
     share = float(invalid[seen].mean()) if seen.any() else 1.0
     return ChannelValidity(variable, column, invalid, reasons, share, share > FAILED_SHARE, checks)
+
+
+def gap_mask(t: np.ndarray, grid: np.ndarray, limit: float) -> np.ndarray:
+    """True on the grid where the last sample (at or before it) is older than ``limit`` [s],
+    or there is none yet: the resampler's gaps (:func:`testbed.signals.resample.resample`),
+    with the sensor's known period instead of the stream's median one.
+
+    Examples
+    --------
+    >>> gap_mask(np.array([0.0, 1.0, 5.0]), np.arange(7.0), 2.5).astype(int).tolist()
+    [0, 0, 0, 0, 1, 0, 0]
+    """
+    if len(t) == 0:
+        return np.ones(len(grid), dtype=bool)
+    idx = np.searchsorted(t, grid + 1e-9, side="right") - 1
+    age = grid - t[np.maximum(idx, 0)]
+    return (idx < 0) | (age > limit + 1e-9)

@@ -13,7 +13,7 @@ increasing.
 * ``ulog``: PX4 ULog through ``pyulog`` (the optional extra ``fdi-testbed[ulog]``); a column
   is ``<topic>.<field>`` (``<topic>_<multi id>.<field>`` for a second instance), each topic
   on its own clock (``timestamp``, microseconds);
-* ``alfa``: the processed CSV of the ALFA dataset (:mod:`testbed.replay.alfa`).
+* ``alfa``: the processed CSV of the ALFA dataset (:mod:`testbed.signals.alfa`).
 
 References
 ----------
@@ -23,7 +23,6 @@ PX4 ULog file format specification, https://docs.px4.io/main/en/dev_log/ulog_fil
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -31,101 +30,8 @@ import numpy as np
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
 
-
-@dataclass(frozen=True)
-class Stream:
-    """The samples of one column: strictly increasing time [s] and values."""
-
-    name: str
-    time: np.ndarray
-    values: np.ndarray
-    topic: str = ""
-
-    @property
-    def period(self) -> float:
-        """Median sampling period [s] (inf for fewer than two samples)."""
-        return float(np.median(np.diff(self.time))) if len(self.time) > 1 else float("inf")
-
-
-@dataclass(frozen=True)
-class RawLog:
-    """One log file read into streams.
-
-    ``start_ns`` is the absolute time of the first time stamp (UTC nanoseconds for UTC
-    logs; the time column's own origin, in ns, otherwise): several files of one flight are
-    aligned on it. ``rows`` counts the file's time stamps; ``grid`` is the file's own time
-    base (its rows, relative to ``start_ns``), used when no common rate is asked for.
-    """
-
-    path: Path
-    format: str
-    start_ns: int
-    streams: dict[str, Stream]
-    rows: int
-    grid: np.ndarray
-    utc: bool = False
-    notes: tuple[str, ...] = field(default_factory=tuple)
-
-    def stream(self, column: str, *, what: str = "") -> Stream:
-        """The stream of ``column``.
-
-        Raises
-        ------
-        ScenarioError
-            When the log has no such column (naming ``what`` needs it).
-        """
-        if column not in self.streams:
-            need = f" for {what}" if what else ""
-            raise ScenarioError(
-                f"{self.path}: no column '{column}'{need}{did_you_mean(column, self.streams)} "
-                f"(read as log format '{self.format}')"
-            )
-        return self.streams[column]
-
-
-def time_seconds(path: Path, raw: np.ndarray, unit: str, column: str) -> tuple[np.ndarray, int]:
-    """(time [s] relative to the first stamp, first stamp in ns) of a time column.
-
-    Raises
-    ------
-    ScenarioError
-        Unparseable or missing stamps, or stamps that are not strictly increasing (with the
-        first offending row).
-    """
-    import pandas as pd
-
-    if len(raw) == 0:
-        raise ScenarioError(f"{path}: the log is empty (no rows)")
-    if unit == "utc":
-        try:
-            ns = pd.to_datetime(pd.Series(raw), utc=True).astype("datetime64[ns, UTC]")
-            stamps = ns.astype("int64").to_numpy()
-        except (ValueError, TypeError) as exc:
-            raise ScenarioError(f"{path}: time column '{column}' is not UTC text: {exc}") from None
-        if pd.isna(ns).any():
-            row = int(np.flatnonzero(pd.isna(ns).to_numpy())[0])
-            raise ScenarioError(f"{path}: time column '{column}' is empty at row {row + 1}")
-        t = (stamps - stamps[0]).astype(float) / 1e9
-        start = int(stamps[0])
-    else:
-        scale = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}[unit]
-        try:
-            x = np.asarray(raw, dtype=float)
-        except (ValueError, TypeError):
-            raise ScenarioError(f"{path}: time column '{column}' is not numeric ({unit})") from None
-        if not np.isfinite(x).all():
-            row = int(np.flatnonzero(~np.isfinite(x))[0])
-            raise ScenarioError(f"{path}: time column '{column}' is empty or not finite at row {row + 1}")
-        t = (x - x[0]) * scale
-        start = round(float(x[0]) * scale * 1e9)
-    bad = np.flatnonzero(np.diff(t) <= 0)
-    if len(bad):
-        k = int(bad[0]) + 1
-        raise ScenarioError(
-            f"{path}: time is not strictly increasing at row {k + 1} ({column} goes from "
-            f"{raw[k - 1]} to {raw[k]})"
-        )
-    return t, start
+from .alfa import read_alfa
+from .streams import RawLog, Stream, time_seconds
 
 
 def table_streams(
@@ -251,8 +157,6 @@ def read_log(path: Path, fmt_name: str, reader: str, time_column: str, unit: str
     if reader == "ulog":
         return read_ulog(p, fmt_name, time_column, unit)
     if reader == "alfa":
-        from .alfa import read_alfa
-
         return read_alfa(p, fmt_name, time_column, unit)
     raise ScenarioError(f"{p}: unknown log reader '{reader}'")
 
@@ -277,3 +181,60 @@ def header(path: Path, reader: str) -> tuple[str, ...] | None:
     except Exception:
         return None
     return None
+
+
+class TableLog:
+    """A flight log read from a table: ``time`` and channels by name (what the binding reads)."""
+
+    def __init__(self, path: Path, time: np.ndarray, columns: dict[str, np.ndarray]) -> None:
+        self.path = path
+        self.time = time
+        self._columns = columns
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self._columns[name]
+
+    def __contains__(self, name: object) -> bool:
+        return name in self._columns
+
+    @property
+    def channels(self) -> list[str]:
+        return list(self._columns)
+
+
+#: Names of a log's time column [s], the outputs' own (``time_s``) first.
+TIME_COLUMNS = ("time_s", "t", "time")
+
+
+def read_table_log(path: Path) -> TableLog:
+    """A CSV or Parquet flight log (time column ``time_s``, ``t`` or ``time``, in seconds,
+    increasing).
+
+    Raises
+    ------
+    ScenarioError
+        Missing or unreadable file, no time column, a time that does not increase.
+    """
+    import pandas as pd
+
+    if not path.is_file():
+        raise ScenarioError(f"{path}: no such log file")
+    try:
+        df = pd.read_parquet(path) if path.suffix.lower() in (".parquet", ".pq") else pd.read_csv(path)
+    except Exception as exc:  # pandas and pyarrow raise many kinds; all mean "not a table"
+        raise ScenarioError(f"{path}: not a readable CSV or Parquet table ({type(exc).__name__})") from None
+    if df.index.name in TIME_COLUMNS:
+        df = df.reset_index()
+    col = next((c for c in TIME_COLUMNS if c in df.columns), None)
+    if col is None:
+        raise ScenarioError(
+            f"{path}: no time column 'time_s', 't' or 'time' [s]"
+            f"{did_you_mean('time_s', [str(c) for c in df.columns])}"
+        )
+    t = np.asarray(df[col], dtype=float)
+    if len(t) < 2 or not np.all(np.diff(t) > 0):
+        raise ScenarioError(f"{path}: column '{col}' must be at least two increasing times [s]")
+    cols = {
+        str(c): np.asarray(df[c], dtype=float) for c in df.columns if c != col and df[c].dtype.kind in "fiub"
+    }
+    return TableLog(path, t, cols)
