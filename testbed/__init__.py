@@ -3,16 +3,18 @@
 The pipeline, one package per step::
 
     scenario (testbed.config) -> truth flight: faults, sensors (testbed.truth)
-      -> sensor log -> residual bank, binding (testbed.run.bank)
-      -> calibrated thresholds (testbed.run.calibration) -> detection and isolation
-      -> scores -> report (testbed.run, testbed.campaign)
+      -> flight: a time base and known signals by name (testbed.signals; a recorded log too)
+      -> FDI unit: model, binding, residual bank (testbed.run.unit)
+      -> calibrate -> detect -> isolate (testbed.run.calibrate, .detect, .isolate)
+      -> scores -> report (testbed.run.pipeline, testbed.campaign)
 
 The main entry points are importable from the package itself (loaded on first use)::
 
     Configuration  load_scenario, scenario_from_text, Scenario, load_campaign, Campaign,
                    load_binding, ModelBinding
     Truth model    TruthModel, TruthConfig, FlightLog, FaultSpec
-    FDI unit       build_fdi, FdiSetup, calibrate_from, calibration_flight, Calibration
+    FDI unit       build_unit, scenario_unit, FdiUnit, Flight, calibrate_from, calibration_flight,
+                   Calibration
     Runs           run_scenario, RunResult, score_flight, write_results
     On board       OnlineFdi, fly_online
     Campaigns      run_campaign, CampaignResult
@@ -50,8 +52,9 @@ _API: dict[str, str] = {
         "testbed.config",
     ),
     **dict.fromkeys(("TruthModel", "TruthConfig", "FlightLog", "FaultSpec"), "testbed.truth"),
-    **dict.fromkeys(("build_fdi", "FdiSetup"), "testbed.run.bank"),
-    **dict.fromkeys(("calibrate_from", "calibration_flight", "Calibration"), "testbed.run.calibration"),
+    **dict.fromkeys(("build_unit", "scenario_unit", "FdiUnit"), "testbed.run.unit"),
+    "Flight": "testbed.signals.flight",
+    **dict.fromkeys(("calibrate_from", "calibration_flight", "Calibration"), "testbed.run.calibrate.calibration"),
     **dict.fromkeys(("run_scenario", "RunResult", "score_flight"), "testbed.run.pipeline"),
     "write_results": "testbed.run.results",
     **dict.fromkeys(("OnlineFdi", "fly_online"), "testbed.run.online"),

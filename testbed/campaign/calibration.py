@@ -5,16 +5,16 @@ turbulence, sensor scales) and evaluated with the unit's FDI parameters, so its 
 cover the nuisance spread its runs will see, for its own model error (as a deployed FDI
 system is calibrated on its own fault-free data). The campaign only decides where the
 flights fly: each flight is a task (:func:`calibration_flight`) running the pipeline's own
-:func:`testbed.run.calibration.calibration_flight`; the main process pools a unit's flights
-with the pipeline's own rule, :func:`testbed.run.calibration.calibrate_from`, so the result
+:func:`testbed.run.calibrate.calibration.calibration_flight`; the main process pools a unit's flights
+with the pipeline's own rule, :func:`testbed.run.calibrate.calibration.calibrate_from`, so the result
 does not depend on which worker flew what, and a unit calibrated here has exactly the
 thresholds a single run would compute from the same flights. The numerical fault
 sensitivity used by isolation comes from the pipeline's one entry point,
-:func:`testbed.run.sensitivity.emulate`, on the unit's first flight that completed
+:func:`testbed.run.calibrate.sensitivity.emulate`, on the unit's first flight that completed
 (:func:`sensitivity_task`).
 
 With ``fdi.identify`` a unit's first ``fit_flights`` calibration flights identify its
-parameters (:func:`identify_task`, the pipeline's :func:`testbed.run.sequential.identify_unit`)
+parameters (:func:`identify_task`, the pipeline's :func:`testbed.run.calibrate.identification.identify_unit`)
 and the rest, evaluated with the identified parameters, set its thresholds, as in a single run.
 """
 
@@ -24,26 +24,24 @@ from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
 
-from testbed.config.campaign import Campaign, FdiUnit
+from testbed.config.campaign import Campaign, UnitDraw
 from testbed.errors import SimulationError
-from testbed.run import calibration as pipeline
-from testbed.run.bank import FdiSetup
-from testbed.run.calibration import Calibration, CalibrationFlight, calibrate_from, fly
-from testbed.run.estimation import estimation_for_unit
-from testbed.run.pipeline import with_parameters
-from testbed.run.sensitivity import emulate
-from testbed.run.sequential import identify_unit
+from testbed.run.calibrate import calibration as pipeline
+from testbed.run.calibrate.calibration import Calibration, CalibrationFlight, calibrate_from
+from testbed.run.calibrate.identification import identify_unit, scenario_spec
+from testbed.run.calibrate.sensitivity import emulate
+from testbed.run.flights import fly_flight
+from testbed.run.isolate.estimation import estimation_for_unit
+from testbed.run.unit import FdiUnit
 
 from .setup import worker_setup
 
 
-def unit_setup(campaign: Campaign, unit: int, parameters: dict[str, float] | None = None) -> FdiSetup:
+def unit_setup(campaign: Campaign, unit: int, parameters: dict[str, float] | None = None) -> FdiUnit:
     """FDI unit ``unit`` in this worker, with its identified ``parameters`` when given."""
     draw = campaign.calibration_draw(unit, 0)
     fdi = worker_setup(campaign).fdi_for(campaign.scenario(draw), draw.parameter_seed)
-    if not parameters:
-        return fdi
-    return with_parameters(fdi, parameters)
+    return fdi.with_parameters(parameters or {})
 
 
 def identify_task(campaign: Campaign, unit: int) -> dict[str, Any]:
@@ -51,18 +49,19 @@ def identify_task(campaign: Campaign, unit: int) -> dict[str, Any]:
     task): ``{"parameters": {...}, "report": {...}}``, or ``{"failure": reason}``."""
     ident = campaign.base.fdi.identify
     assert ident is not None
-    logs = []
+    first = campaign.calibration_draw(unit, 0)
+    scenario = campaign.scenario(first)
+    fdi = worker_setup(campaign).fdi_for(scenario, first.parameter_seed)
+    flights = []
     for j in range(ident.fit_flights):
         draw = campaign.calibration_draw(unit, j)
-        log = fly(campaign.scenario(draw).fault_free(), draw.flight_seed)
-        if log.diverged:
-            return {"failure": f"identification flight {j} (seed {draw.flight_seed}): {log.divergence}"}
-        logs.append(log)
-    draw = campaign.calibration_draw(unit, 0)
-    scenario = campaign.scenario(draw)
-    fdi = worker_setup(campaign).fdi_for(scenario, draw.parameter_seed)
-    identified, out = identify_unit(fdi, logs, scenario, ident)
-    return {"parameters": dict(identified.parameters), "report": out.to_dict()}
+        flight = fly_flight(campaign.scenario(draw).fault_free(), fdi, draw.flight_seed)
+        if flight.diverged:
+            return {"failure": f"identification flight {j} (seed {draw.flight_seed}): {flight.log.divergence}"}
+        flights.append(flight)
+    spec = scenario_spec(fdi, scenario, ident)
+    identified, out = identify_unit(fdi, flights, spec, scenario.fdi.thresholds)
+    return {"parameters": dict(identified.parameters), "report": out}
 
 
 def threshold_flights(campaign: Campaign) -> range:
@@ -78,7 +77,7 @@ def calibration_flight(
     draw = campaign.calibration_draw(unit, index)
     scenario = campaign.scenario(draw)
     fdi = unit_setup(campaign, unit, parameters)
-    flight, _ = pipeline.calibration_flight(scenario, fdi, draw.flight_seed, index=index, unit=unit)
+    flight, _ = pipeline.calibration_flight(scenario, fdi, draw.flight_seed, index=index, unit_index=unit)
     return flight
 
 
@@ -90,12 +89,12 @@ def pooled_calibration(
     unit: int = 0,
     identification: dict[str, Any] | None = None,
 ) -> Calibration:
-    """Thresholds of one unit from its flights (:func:`~testbed.run.calibration.calibrate_from`)."""
+    """Thresholds of one unit from its flights (:func:`~testbed.run.calibrate.calibration.calibrate_from`)."""
     params = dict((identification or {}).get("parameters", {}))
     fdi = unit_setup(campaign, unit, params) if campaign.base.fdi.thresholds.sequential else None
-    cal = calibrate_from(flights, campaign.base.fdi.thresholds, key=key, fdi=fdi)
+    cal = calibrate_from(flights, campaign.base.fdi.thresholds, key=key, unit=fdi)
     if identification:
-        cal = replace(cal, parameters=params, identification=dict(identification.get("report", {})))
+        cal = replace(cal, parameters=params, identification=identification.get("report"))
     return cal
 
 
@@ -111,9 +110,9 @@ def sensitivity_task(
     draw = campaign.calibration_draw(unit, index)
     scenario = campaign.scenario(draw)
     fdi = unit_setup(campaign, unit, calibration.parameters)
-    log = fly(scenario, draw.flight_seed)
-    sens = emulate(fdi, log, calibration, scenario.fdi.thresholds)
-    est = estimation_for_unit(scenario, fdi, log, replace(calibration, sensitivity=sens), draw.flight_seed)
+    flight = fly_flight(scenario, fdi, draw.flight_seed)
+    sens = emulate(fdi, flight, calibration, scenario.fdi.thresholds)
+    est = estimation_for_unit(scenario, fdi, flight, replace(calibration, sensitivity=sens), draw.flight_seed)
     return {"sensitivity": sens, "estimation": est}
 
 
@@ -123,7 +122,7 @@ def with_sensitivity(cal: Calibration, task: dict[str, Any]) -> Calibration:
 
 
 def calibration_record(
-    cal: Calibration, flights: Sequence[CalibrationFlight], unit: FdiUnit
+    cal: Calibration, flights: Sequence[CalibrationFlight], unit: UnitDraw
 ) -> dict[str, Any]:
     """One unit's entry of ``calibration.json``: the pipeline's calibration format plus the
     unit's parameter draw and its failed flights."""

@@ -1,7 +1,7 @@
 """Critical threshold multipliers: the ROC without re-flying.
 
 Scaling every threshold by a multiplier ``m`` turns a residual's exceedance ratio
-``u = |z| / J`` (:mod:`testbed.run.detection`) into ``u / m``. The *critical multiplier*
+``u = |z| / J`` (:mod:`testbed.run.detect.bands`) into ``u / m``. The *critical multiplier*
 of a residual over a time segment is the largest ``m`` at which its filtered alarm is still
 on somewhere in that segment: the alarm is on at multiplier ``m`` exactly when
 ``m < critical``. One number per residual and segment therefore recomputes, for any
@@ -145,7 +145,7 @@ def critical_multipliers(
 ) -> tuple[dict[str, float], dict[str, float] | None]:
     """Per residual: (critical multiplier before the onset, from the onset on).
 
-    ``ratios`` are the exceedance ratios ``u`` of :func:`testbed.run.detection.detect`;
+    ``ratios`` are the exceedance ratios ``u`` of :func:`testbed.run.detect.bands.detect`;
     samples before ``live_from`` never exceed (as in the pipeline's filter). The second dict
     is None for a fault-free run.
     """
@@ -183,7 +183,7 @@ def sequential_multipliers(
     threshold, ``g / h``, before the onset and from the onset on.
 
     An alarm is on at multiplier ``m`` while ``g > m h``. Exact for ``m >= 1`` up to the first
-    alarm; after it the filter freezes (:mod:`testbed.run.compensation`), so above the
+    alarm; after it the filter freezes (:mod:`testbed.run.detect.compensation`), so above the
     critical value of the first alarming residual the others' values are a lower bound.
     """
     t = np.asarray(time, dtype=float)

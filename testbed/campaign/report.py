@@ -7,7 +7,7 @@
 * ``confusion.png``: injected component against diagnosed components (runs per cell on one
   colour scale, with a colour bar);
 * ``estimates.png``: the estimated fault magnitude (isolation by fault estimation,
-  :mod:`testbed.run.estimation`) against the injected one, with its interval;
+  :mod:`testbed.run.isolate.estimation`) against the injected one, with its interval;
 * ``report.md``: the tables behind the plots;
 * ``report.html``: the same report as one self-contained page (plots embedded, a contents
   list of anchored sections, tables sortable by a click on a column header).

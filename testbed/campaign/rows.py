@@ -25,8 +25,9 @@ from typing import Any, Literal, get_args
 from testbed.config import Scenario
 from testbed.config.campaign import Campaign, Group, RunDraw
 from testbed.run import RunResult
-from testbed.run.calibration import Calibration, fly
-from testbed.run.isolation import isolation_verdict
+from testbed.run.calibrate.calibration import Calibration
+from testbed.run.flights import fly_flight
+from testbed.run.isolate.isolation import isolation_verdict
 from testbed.run.pipeline import score_flight, unit_of
 
 from .critical import critical_multipliers, sequential_multipliers
@@ -388,7 +389,8 @@ def run_one(campaign: Campaign, calibrations: Sequence[Calibration], group: Grou
             log=None,
             hypotheses=setup.hypotheses,
         )
-        result.log = fly(scenario, draw.flight_seed)
+        result.flight = fly_flight(scenario, fdi, draw.flight_seed)
+        result.log = result.flight.log
         t2 = time.perf_counter()
         timing = {"setup": t1 - t0, "flight": t2 - t1}
         if result.log.diverged:

@@ -24,7 +24,7 @@ from testbed.config.binding import binding_digest
 from testbed.config.campaign import Campaign, ExecutorConfig, run_id
 from testbed.errors import SimulationError
 from testbed.run.cache import code_version, write_json_atomic
-from testbed.run.calibration import Calibration
+from testbed.run.calibrate.calibration import Calibration
 
 from .calibration import (
     CalibrationFlight,
@@ -123,7 +123,8 @@ def _calibrate(
                 ident[u] = res
                 bar.update(1)
         for u in range(k):
-            for remark in ident[u].get("report", {}).get("notes", ()):
+            report = ident[u].get("report")
+            for remark in report.notes if report is not None else ():
                 log(f"identification: FDI unit {u}: warning: {remark}")
     span = threshold_flights(campaign)
     log(f"calibration: {k} FDI unit(s) x {len(span)} dispersed fault-free flights")
@@ -143,7 +144,7 @@ def _calibrate(
                 campaign, flights[u], key=f"{key}-unit{u}", unit=u, identification=ident.get(u)
             )
         )
-        for w in pooled[-1].sequential.get("warnings", ()):
+        for w in pooled[-1].sequential.warnings if pooled[-1].sequential is not None else ():
             log(f"calibration: FDI unit {u}: warning: {w}")
     firsts = [next(f.index for f in flights[u] if f.failure is None) for u in range(k)]
     log(f"fault sensitivity: emulated faults on one calibration flight per unit ({k})")

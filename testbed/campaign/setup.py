@@ -4,20 +4,19 @@ A :class:`~fdi.numeric.ResidualBank` holds ctypes handles (it cannot be pickled)
 JSBSim ``FGFDMExec`` cannot be pickled either, so nothing of the kind travels to a worker:
 each worker process (of the local pool or of a Dask cluster) builds the base scenario's FDI
 setup on its first task (:func:`worker_setup`) and keeps it for the campaign. Each FDI unit
-then gets its own bank with its perturbed parameters; with the compiled kernel cached on
-disk that is a few milliseconds (no planning, no compilation), and a worker keeps the banks
-of the units it has met.
+is the base unit with its drawn parameters (:meth:`testbed.run.unit.FdiUnit.drawn`: the
+compiled kernel takes parameters at run time, so nothing is rebuilt), and a worker keeps the
+units it has met.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
-from fdi.numeric import ResidualBank
 from testbed.config import Scenario
 from testbed.config.campaign import Campaign
-from testbed.run.bank import FdiSetup, build_fdi, fdi_parameters
-from testbed.run.isolation import Hypothesis, hypotheses
+from testbed.run.isolate.isolation import Hypothesis, hypotheses
+from testbed.run.unit import FdiUnit, scenario_unit
 
 
 @dataclass
@@ -25,25 +24,16 @@ class WorkerSetup:
     """One campaign's FDI side in one process."""
 
     key: str
-    fdi: FdiSetup
+    fdi: FdiUnit
     hypotheses: tuple[Hypothesis, ...]
-    units: dict[tuple[int, float], FdiSetup] = field(default_factory=dict)
+    units: dict[tuple[int, float], FdiUnit] = field(default_factory=dict)
 
-    def fdi_for(self, scenario: Scenario, parameter_seed: int) -> FdiSetup:
+    def fdi_for(self, scenario: Scenario, parameter_seed: int) -> FdiUnit:
         """An FDI unit: the base bank's generators with the unit's perturbed parameters
         (drawn from ``parameter_seed`` within ``scenario.fdi.parameter_error``)."""
         k = (parameter_seed, scenario.fdi.parameter_error)
         if k not in self.units:
-            base = self.fdi
-            values, factors = fdi_parameters(scenario, base.model, parameter_seed, base.declared)
-            bank = ResidualBank(
-                base.model,
-                base.generators,
-                names=base.names,
-                parameters=values,
-                integrator=base.bank.integrator,
-            )
-            self.units[k] = replace(base, bank=bank, parameters=values, factors=factors)
+            self.units[k] = self.fdi.drawn(scenario.fdi.parameter_error, parameter_seed)
         return self.units[k]
 
 
@@ -55,7 +45,7 @@ def worker_setup(campaign: Campaign) -> WorkerSetup:
     key = campaign.fingerprint()
     if _SETUP and _SETUP[0].key == key:
         return _SETUP[0]
-    fdi = build_fdi(campaign.base, seed=0)
+    fdi = scenario_unit(campaign.base, seed=0)
     setup = WorkerSetup(key=key, fdi=fdi, hypotheses=hypotheses(fdi.model, fdi.declared))
     _SETUP[:] = [setup]
     return setup

@@ -49,7 +49,7 @@ from testbed.run.cache import (
     set_aside,
     write_json_atomic,
 )
-from testbed.run.calibration import Calibration
+from testbed.run.calibrate.calibration import Calibration, read_calibration
 
 from .rows import Row, RunOutcome
 
@@ -215,7 +215,7 @@ class CampaignFolder:
             data = read_checked_json(path, required=False)
             if data is None or data.get("key") != key:
                 return None
-            cals = [Calibration.from_json(u) for u in data["units"]]
+            cals = [read_calibration(u) for u in data["units"]]
             if not cals:
                 raise ValueError("no FDI unit")
             return cals

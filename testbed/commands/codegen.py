@@ -78,16 +78,16 @@ def _scenario(args: argparse.Namespace) -> int:
     from fdi.numeric.export import export_c
     from testbed.config import load_scenario
     from testbed.errors import ScenarioError
-    from testbed.run.bank import build_fdi, seed_streams
     from testbed.run.export import export_detector
     from testbed.run.pipeline import calibration_for
+    from testbed.run.unit import scenario_unit, seed_streams
 
     if args.model is not None:
         raise ScenarioError("give either MODEL or --scenario, not both (the scenario names its model)")
     scenario = load_scenario(args.scenario)
     policy = scenario.fdi.thresholds
     streams = seed_streams(scenario.seed, policy.calibration_flights)
-    fdi = build_fdi(scenario, seed=streams["parameters"])
+    fdi = scenario_unit(scenario, seed=streams["parameters"])
     cal = calibration_for(scenario, fdi, streams["calibration"], args.results, lambda m: print(f"  {m}"))
     bank = export_c(fdi.bank, args.out, name=args.name)
     det = export_detector(

@@ -2,7 +2,7 @@
 
 The unit is the one ``testbed run`` builds for the scenario (its model, binding, bank and
 parameter draw); its parameters are identified on the fault-free logs given
-(:func:`testbed.run.sequential.identify_unit`, after :func:`fdi.identify.identify`), with the
+(:func:`testbed.run.calibrate.identification.identify_unit`, after :func:`fdi.identify.identify`), with the
 scenario's ``fdi.parameter_error`` as the prior and its ``fdi.identify`` settings. Logs are
 tables indexed by time: ``flight.parquet`` from ``testbed fly --out`` (indexed by ``time_s``,
 the outputs' name for time), or CSV/Parquet files with a time column ``time_s``, ``t`` or
@@ -49,7 +49,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _check_channels(log: TableLog, fdi: Any) -> None:
-    mapping = fdi.binding.mapping
+    mapping = fdi.binding.mapping if fdi.binding is not None else {}
     for var in fdi.bank.inputs:
         channel = mapping.get(var, var)
         if channel not in log:
@@ -61,9 +61,10 @@ def _check_channels(log: TableLog, fdi: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from testbed.config import Identify, load_scenario
-    from testbed.run.bank import build_fdi, seed_streams
     from testbed.run.cache import write_json_atomic
-    from testbed.run.sequential import identify_unit
+    from testbed.run.calibrate.identification import identify_unit, scenario_spec
+    from testbed.run.flights import from_channels
+    from testbed.run.unit import scenario_unit, seed_streams
 
     scenario = load_scenario(args.scenario)
     if scenario.fdi.parameter_error <= 0:
@@ -73,11 +74,14 @@ def run(args: argparse.Namespace) -> int:
     fit = [read_table_log(p) for p in args.logs]
     held = [read_table_log(p) for p in args.held_out]
     streams = seed_streams(scenario.seed, scenario.fdi.thresholds.calibration_flights)
-    fdi = build_fdi(scenario, seed=streams["parameters"])
+    fdi = scenario_unit(scenario, seed=streams["parameters"])
     for log in (*fit, *held):
         _check_channels(log, fdi)
     cfg = scenario.fdi.identify or Identify()
-    _, out = identify_unit(fdi, fit, scenario, cfg, held_out=held)
+    flights = [from_channels(log.path.stem, log.time, log.columns, fdi) for log in fit]
+    held_out = [from_channels(log.path.stem, log.time, log.columns, fdi) for log in held]
+    spec = scenario_spec(fdi, scenario, cfg)
+    _, out = identify_unit(fdi, flights, spec, scenario.fdi.thresholds, held_out=held_out)
     report = _finite({"scenario": str(args.scenario), "logs": [str(p) for p in args.logs], **out.to_dict()})
     if args.out is not None:
         write_json_atomic(args.out, report)

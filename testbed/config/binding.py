@@ -69,7 +69,7 @@ class SensorEntry:
         float | None, Spec(gt=0, unit="channel unit", doc="datasheet turn-on bias, 1-sigma")
     ] = None
     bias_tau: Annotated[float | None, Spec(gt=0, unit="s", doc="bias correlation time (Gauss-Markov)")] = None
-    #: the fault parameters isolation estimates for this sensor (testbed.run.estimation):
+    #: the fault parameters isolation estimates for this sensor (testbed.run.isolate.estimation):
     #: ``bias`` (an offset on the reading), ``gain`` (a relative gain error)
     estimate: tuple[Literal["bias", "gain"], ...] = ("bias",)
 
@@ -86,7 +86,7 @@ def check_range(value_range: tuple[float, float] | None, key: str = "range") -> 
 @dataclass(frozen=True)
 class ChannelLimits:
     """The data-validity limits of one sensor channel, in the channel's unit
-    (:mod:`testbed.run.validity`): values outside ``range`` are physically implausible, a step
+    (:mod:`testbed.run.detect.validity`): values outside ``range`` are physically implausible, a step
     between consecutive sensor samples faster than ``max_rate`` per second is a jump, and a
     value unchanged for ``frozen`` seconds while the sensor keeps sampling is frozen.
     ``angle``: the channel is an angle wrapped to (-pi, pi] (its steps are wrapped too)."""
@@ -144,7 +144,7 @@ class Emulation:
 
 @dataclass(frozen=True)
 class Estimate:
-    """The fault parameter isolation estimates for a component (testbed.run.estimation).
+    """The fault parameter isolation estimates for a component (testbed.run.isolate.estimation).
 
     Either ``parameters``, FDI parameters (glob patterns) scaled by ``1 - x`` (``effect:
     loss``, e.g. the share of C_T and C_P a damaged blade loses) or ``1 + x`` (``effect:
@@ -315,7 +315,7 @@ class LogMap:
         if not self.formats:
             raise ScenarioError("logs.formats needs at least one log format")
         if self.thresholds.sequential is not None:
-            # the sequential test (testbed.run.sequential) runs on a scenario's FDI unit, not yet
+            # the sequential test (testbed.run.detect.sequential) runs on a scenario's FDI unit, not yet
             # on a replay's: refuse it here rather than deep in the calibration
             raise ScenarioError(
                 "thresholds.sequential: testbed replay does not run the sequential test yet "
@@ -412,8 +412,17 @@ class ModelBinding:
         return best
 
     def variables_of(self, channel: str) -> tuple[str, ...]:
-        """The known variables fed by a log channel."""
+        """The known variables fed by a channel: a truth-log channel's bound variables; without
+        an aircraft, a sensor is named by the model variable it measures."""
+        if self.aircraft is None:
+            return (channel,) if channel in self.sensors else ()
         return tuple(v for v, s in self.signals.items() if s.channel == channel)
+
+    def channel_of(self, variable: str) -> str:
+        """The channel (sensor) that feeds a known variable (the variable itself without an
+        aircraft, or where no channel is bound)."""
+        sig = self.signals.get(variable)
+        return sig.channel if sig is not None else variable
 
     def fault_equations(self, spec: FaultSpec) -> tuple[str, ...]:
         """The model equations an injected truth fault violates.

@@ -335,8 +335,9 @@ class ExecutorConfig:
 
 
 @dataclass(frozen=True)
-class FdiUnit:
-    """One FDI unit: its parameter error margin and the seed of its parameter factors."""
+class UnitDraw:
+    """The draw of one FDI unit of a campaign: its parameter error margin and the seed of its
+    parameter factors."""
 
     index: int
     parameter_seed: int
@@ -479,13 +480,13 @@ class Campaign:
         keys += [("fault_free", i) for i in range(self.fault_free_runs)]
         return keys
 
-    def unit(self, index: int) -> FdiUnit:
+    def unit(self, index: int) -> UnitDraw:
         """FDI unit ``index``: its parameter error margin and parameter seed."""
         seq = child_sequence(self.root_seed, "unit", index)
         u = float(np.random.default_rng(seq).random())
         d = self.dispersions.parameter_error
         margin = self.base.fdi.parameter_error if d is None else number(d, u)
-        return FdiUnit(index=index, parameter_seed=_seed_int(seq.spawn(1)[0]), parameter_error=margin)
+        return UnitDraw(index=index, parameter_seed=_seed_int(seq.spawn(1)[0]), parameter_error=margin)
 
     def draw(self, group: Group, index: int) -> RunDraw:
         """The dispersions and seeds of a faulty or fault-free run (deterministic in
@@ -501,7 +502,7 @@ class Campaign:
         seq = child_sequence(self.root_seed, "calibration", unit, flight)
         return self._draw("calibration", flight, self.unit(unit), seq)
 
-    def _draw(self, group: Group, index: int, unit: FdiUnit, seq: np.random.SeedSequence) -> RunDraw:
+    def _draw(self, group: Group, index: int, unit: UnitDraw, seq: np.random.SeedSequence) -> RunDraw:
         u = dict(zip(DRAW_ORDER, np.random.default_rng(seq).random(len(DRAW_ORDER)).tolist()))
         (flight,) = seq.spawn(1)
         d = self.dispersions
@@ -763,12 +764,12 @@ __all__ = [
     "Dispersions",
     "ExecutorConfig",
     "FaultFamily",
-    "FdiUnit",
     "Fixed",
     "RunDraw",
     "StatisticsConfig",
     "TurbulenceDispersion",
     "Uniform",
+    "UnitDraw",
     "WindDispersion",
     "campaign_from_text",
     "child_sequence",

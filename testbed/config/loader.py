@@ -346,3 +346,42 @@ def json_schema(cls: Any, *, title: str | None = None) -> dict[str, Any]:
     if title:
         schema["title"] = title
     return schema
+
+
+# --------------------------------------------------------------------------- stored results
+
+
+def jsonable(value: Any) -> Any:
+    """A dataclass (or mapping, sequence, number) as JSON data: dataclasses as mappings,
+    tuples as lists, non-finite numbers as the text ``"inf"``, ``"-inf"``, ``"nan"`` (which
+    :func:`from_data` reads back)."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return {f.name: jsonable(getattr(value, f.name)) for f in dataclasses.fields(value) if f.init}
+    if isinstance(value, Mapping):
+        return {str(k): jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [jsonable(v) for v in value]
+    if hasattr(value, "tolist"):  # numpy scalars and arrays
+        return jsonable(value.tolist())
+    if isinstance(value, float) and not math.isfinite(value):
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    return value
+
+
+def from_data(cls: type[T], data: Any) -> T:
+    """Stored JSON data (written by :func:`jsonable`) -> ``cls``, validated by its type hints
+    (the typed result objects of the pipeline: calibrations, detectors).
+
+    Raises
+    ------
+    ValueError
+        When the data do not fit ``cls`` (the first problem, with its location).
+    """
+    from pydantic import ValidationError
+
+    try:
+        return _adapter(cls).validate_python(data)  # lax: "inf" text is the number
+    except ValidationError as exc:
+        err = exc.errors(include_url=False)[0]
+        where = ".".join(str(p) for p in err["loc"]) or "(top)"
+        raise ValueError(f"{where}: {err['msg']}") from None

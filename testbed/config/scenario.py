@@ -132,13 +132,13 @@ FilterField = _filter_field()
 
 @dataclass(frozen=True)
 class Sequential:
-    """Sequential detection on bias-compensated residuals (:mod:`testbed.run.compensation`).
+    """Sequential detection on bias-compensated residuals (:mod:`testbed.run.detect.compensation`).
 
     A Kalman filter estimates the flight's sensor turn-on biases (the binding's datasheet
     priors) and each residual's offset; a two-sided CUSUM with drift ``drift`` runs on its
     normalised innovations, averaged over frames of ``1 / rate`` seconds; thresholds are set for
     ``false_alarms_per_hour`` of the whole bank from the calibration flights' block maxima over
-    ``block`` seconds (:mod:`testbed.run.extremes`). Innovations beyond ``gate`` do not update
+    ``block`` seconds (:mod:`testbed.run.calibrate.extremes`). Innovations beyond ``gate`` do not update
     the filter; with ``adapt_noise`` each residual's noise follows its high-frequency level over
     ``noise_window`` seconds (turbulence). With ``whiten`` the normalised innovations are
     whitened by an AR model fitted on the fault-free calibration flights before the CUSUM.

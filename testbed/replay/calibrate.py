@@ -4,7 +4,7 @@
    gives a prior standard deviation (``logs.identify.prior_std``; the model's parameter file
    holds the prior means) are estimated on the fault-free segments by regularised
    prediction error. A residual enters the fit on the segments whose flights log what it reads.
-2. **Thresholds** (:func:`testbed.run.calibration.calibrate_from`, the one calibration rule of
+2. **Thresholds** (:func:`testbed.run.calibrate.calibration.calibrate_from`, the one calibration rule of
    the testbed): each segment's residuals, evaluated with the identified parameters and
    conditioned as detection conditions them (wrap, tare, low-pass), are pooled per residual.
    A residual with no finite sample on any segment has no threshold and never alarms.
@@ -31,7 +31,7 @@ import numpy as np
 from testbed.config import ThresholdPolicy
 from testbed.errors import ScenarioError
 from testbed.run.cache import cache_dir, code_version, read_json, write_json_atomic
-from testbed.run.calibration import Calibration, CalibrationFlight, calibrate_from
+from testbed.run.calibrate.calibration import Calibration, CalibrationFlight, calibrate_from
 
 from .flight import Flight, log_map
 from .unit import ReplayUnit
@@ -249,7 +249,7 @@ def calibrate_replay(
     with np.errstate(all="ignore"):
         cal = calibrate_from(flights_in, policy, key=key)
     # residuals with no calibration data: never alarm
-    from testbed.run.calibration import ResidualCalibration
+    from testbed.run.calibrate.calibration import ResidualCalibration
 
     table = dict(cal.residuals)
     for n in unit.names:

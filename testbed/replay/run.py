@@ -6,8 +6,8 @@
 
 Only residuals the flight can evaluate take part: a residual that reads a variable the flight
 does not log, or a channel the validity monitor reports as failed, is left out (and says
-why). Detection is :func:`testbed.run.detection.detect`, the same as a simulated run's.
-Isolation is :func:`testbed.run.isolation.isolate` with every residual of a hypothesis'
+why). Detection is :func:`testbed.run.detect.bands.detect`, the same as a simulated run's.
+Isolation is :func:`testbed.run.isolate.isolation.isolate` with every residual of a hypothesis'
 signature as its first responder (the single-fault column test: a hypothesis whose sensitive,
 evaluated residual stays silent is exonerated). Every alarm names its residual, the equations
 it checks and the log columns it reads.
@@ -21,8 +21,8 @@ from typing import Any
 
 import numpy as np
 
-from testbed.run.detection import RunDetection, detect, rising_edges
-from testbed.run.isolation import Hypothesis, Isolation, hypotheses, isolate, signatures
+from testbed.run.detect.bands import RunDetection, detect, rising_edges
+from testbed.run.isolate.isolation import Hypothesis, Isolation, hypotheses, isolate, signatures
 
 from .calibrate import ReplayCalibration
 from .flight import Flight

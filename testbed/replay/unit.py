@@ -72,7 +72,7 @@ class ReplayUnit:
 
     @property
     def highlight_residual(self) -> str | None:
-        """The binding's highlighted residual (as :class:`testbed.run.bank.FdiSetup` picks it)."""
+        """The binding's highlighted residual (as :class:`testbed.run.unit.FdiUnit` picks it)."""
         return self.declared.highlighted(self.names, self.generators)
 
     def bank_hash(self) -> str:
@@ -110,7 +110,7 @@ class ReplayUnit:
 
     def conditioned(self, result, time: np.ndarray, policy: ThresholdPolicy) -> dict[str, np.ndarray]:
         """Residuals wrapped (angles), tared over the policy's baseline and low-passed."""
-        from testbed.run.detection import condition
+        from testbed.run.detect.bands import condition
 
         angles = self.angle_residuals
         return {

@@ -1,14 +1,17 @@
-"""Scenario runs: calibration, detection, isolation, scoring, results and plots.
+"""Scenario runs and replays: the FDI unit, calibration, detection, isolation, scoring, results.
 
-Pipeline (one module per step)::
+The layout is the pipeline (each step a package; a layer imports only those below it)::
 
-    bank.build_fdi          model, checked binding, residual bank with perturbed parameters
-    calibration.calibrate   thresholds on fault-free flights (cache: results/.calibration/)
-    sensitivity.emulate     which residuals respond first to each fault hypothesis
-    detection.detect        normalised residuals, temporal filter, alarms, delays
-    isolation.isolate       candidates consistent with the triggered residuals
-    pipeline.run_scenario   all of the above for one scenario -> RunResult
-    results.write_results   results/<scenario>/<run-id>/ (summary.json, time series, plot)
+    unit.FdiUnit            model, checked binding, residual bank, parameter values
+    flights                 a simulated flight bound to a unit (truth model, validity monitor)
+    detect/                 bands (tare, low-pass, filters), compensation and sequential CUSUM,
+                            validity alarms
+    calibrate/              calibration (bands, sequential), extremes, identification,
+                            numerical fault sensitivity
+    isolate/                structural isolation, isolation by fault estimation
+    pipeline                the conductor: calibrate_unit, score_flight, run_scenario -> RunResult
+    results                 results/<scenario>/<run-id>/ (summary.json, time series, plot)
+    online, export          the unit stepped in the loop; the calibrated detector as C
 """
 
 from .pipeline import RunResult, run_scenario

@@ -11,7 +11,7 @@ detector, which runs the pipeline's evaluation sample by sample:
 3. the temporal filter: persistence k-of-n on ``u > 1``, or CUSUM ``g = max(0, g + (u - drift) dt)``
    with alarm ``g > h``.
 
-The alarm levels equal :func:`testbed.run.detection.detect`'s masks on the same residuals
+The alarm levels equal :func:`testbed.run.detect.bands.detect`'s masks on the same residuals
 (tested on a scenario flight).
 
 No residual or scenario name enters the C text; numbers pass through
@@ -31,7 +31,7 @@ from fdi.numeric.export import write_files
 from testbed.config import Cusum, Persistence, ThresholdPolicy
 from testbed.errors import ScenarioError
 
-from .calibration import Calibration
+from .calibrate.calibration import Calibration
 
 
 @dataclass(frozen=True)

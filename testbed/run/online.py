@@ -3,7 +3,7 @@
 :class:`OnlineFdi` is what a flight computer runs: at each log sample it reads the known
 signals from the observation (through the model's binding), steps the residual bank, and
 conditions and tests every residual exactly as the batch pipeline does on a whole log
-(:func:`testbed.run.detection.condition` and :func:`~testbed.run.detection.detect`):
+(:func:`testbed.run.detect.bands.condition` and :func:`~testbed.run.detect.bands.detect`):
 
 1. until ``settling + baseline`` each residual is buffered (angles wrapped); at that sample
    it is tared (the median of the baseline window, the circular mean for angles) and the
@@ -27,9 +27,10 @@ from typing import Any
 import numpy as np
 
 from testbed.config import Cusum, Persistence, Scenario, ThresholdPolicy
+from testbed.errors import ScenarioError
 
-from .bank import FdiSetup
-from .calibration import Calibration
+from .calibrate.calibration import Calibration
+from .unit import FdiUnit
 
 
 def _wrap(x: float) -> float:
@@ -52,18 +53,20 @@ class OnlineFdi:
     Parameters
     ----------
     fdi
-        The unit's model, binding and residual bank (:func:`testbed.run.bank.build_fdi`).
+        The unit's model, binding and residual bank (:func:`testbed.run.unit.scenario_unit`).
     calibration
-        Its thresholds (:func:`testbed.run.calibration.calibrate_from`).
+        Its thresholds (:func:`testbed.run.calibrate.calibration.calibrate_from`).
     policy
         The threshold policy the calibration was made with (tare, low-pass, filter).
     """
 
-    def __init__(self, fdi: FdiSetup, calibration: Calibration, policy: ThresholdPolicy) -> None:
+    def __init__(self, fdi: FdiUnit, calibration: Calibration, policy: ThresholdPolicy) -> None:
         self.names = tuple(fdi.names)
         self.policy = policy
         self._angle = [n in fdi.angle_residuals for n in self.names]
         self._stream = fdi.bank.stream()
+        if fdi.binding is None:
+            raise ScenarioError(f"model '{fdi.model.name}' is bound to recorded logs only: it cannot fly")
         mapping = fdi.binding.mapping
         self._inputs = [(v, mapping[v]) for v in fdi.bank.inputs]
         table = calibration.table()
@@ -216,7 +219,7 @@ class OnlineRun:
 
 def fly_online(
     scenario: Scenario,
-    fdi: FdiSetup,
+    fdi: FdiUnit,
     calibration: Calibration,
     *,
     seed: int,

@@ -1,6 +1,6 @@
 """One scenario run, end to end: calibrate, fly, evaluate, detect, isolate, score.
 
-    scenario --build_fdi--> model, binding, bank (perturbed parameters)
+    scenario --scenario_unit--> model, binding, bank (perturbed parameters)
              --calibrate (cached)--> thresholds + numerical fault sensitivity
              --fly--> FlightLog --validity--> checked log --bank--> residuals --detect--> alarms
              --isolate--> candidates --score--> RunResult (summary, time series, plot)
@@ -25,15 +25,24 @@ from testbed.config.binding import binding_digest
 from testbed.errors import SimulationError
 from testbed.truth import FlightLog
 
-from .bank import FdiSetup, build_fdi, seed_streams
 from .cache import Unusable, cache_dir, code_version, note, read_checked_json, write_checked_json
-from .calibration import Calibration, calibrate, fly
-from .detection import RunDetection, detect
-from .estimation import EstimatedIsolation, estimate_isolation, estimation_for_unit, fault_models
-from .isolation import Hypothesis, Isolation, hypotheses, isolate, isolation_verdict
-from .sensitivity import direction_consistent, emulate, first_responders, one_way, prebuild
-from .sequential import identify_unit
-from .validity import FlightValidity, cleaned, monitor, validity_isolation
+from .calibrate.calibration import Calibration, calibrate, read_calibration
+from .calibrate.identification import identify_unit, scenario_spec
+from .calibrate.sensitivity import direction_consistent, emulate, first_responders, one_way, prebuild
+from .detect.bands import RunDetection, detect
+from .detect.sequential import detect_sequential, flight_frames
+from .detect.validity import FlightValidity, validity_alarms
+from .flights import SimulatedFlight, fly_flight
+from .isolate.estimation import EstimatedIsolation, estimate_isolation, estimation_for_unit, fault_models
+from .isolate.isolation import (
+    Hypothesis,
+    Isolation,
+    hypotheses,
+    isolate,
+    isolation_verdict,
+    validity_isolation,
+)
+from .unit import FdiUnit, scenario_unit, seed_streams
 
 Progress = Callable[[str], None]
 
@@ -44,9 +53,10 @@ class RunResult:
 
     scenario: Scenario
     seeds: dict[str, Any]
-    fdi: FdiSetup
+    fdi: FdiUnit
     calibration: Calibration | None
     log: FlightLog | None
+    flight: SimulatedFlight | None = None  #: the flight as the FDI unit saw it
     residuals: dict[str, np.ndarray] = field(default_factory=dict)
     flags: dict[str, np.ndarray] = field(default_factory=dict)
     ratios: dict[str, np.ndarray] = field(default_factory=dict)
@@ -182,7 +192,7 @@ def cached_calibration(path: Path, key: str, names: tuple[str, ...]) -> Calibrat
     if data.get("key") != key:
         raise Unusable(f"holds calibration {data.get('key')!r}, not {key!r}")
     try:
-        cal = Calibration.from_json(data["calibration"])
+        cal = read_calibration(data["calibration"])
     except (KeyError, TypeError, ValueError, AttributeError) as exc:
         raise Unusable(f"is not a calibration ({type(exc).__name__}: {exc})") from None
     if cal.key != key or sorted(cal.residuals) != sorted(names):
@@ -191,7 +201,7 @@ def cached_calibration(path: Path, key: str, names: tuple[str, ...]) -> Calibrat
 
 
 def calibration_for(
-    scenario: Scenario, fdi: FdiSetup, seeds: tuple[int, ...], results: Path, progress: Progress | None
+    scenario: Scenario, fdi: FdiUnit, seeds: tuple[int, ...], results: Path, progress: Progress | None
 ) -> Calibration:
     """The scenario's calibration: from the cache when a usable entry exists, else flown
     (and stored). A damaged entry is rebuilt, with a note on stderr."""
@@ -211,17 +221,18 @@ def calibration_for(
     if progress:
         progress(f"calibration: {len(seeds)} fault-free flights (key {key})")
     ident = scenario.fdi.identify
-    report: dict[str, Any] = {}
+    report = None
     if ident is not None:
         fit_seeds, seeds = seeds[: ident.fit_flights], seeds[ident.fit_flights :]
-        fit_logs = [fly(scenario.fault_free(), s) for s in fit_seeds]
-        bad = [log.divergence for log in fit_logs if log.diverged]
+        fit = [fly_flight(scenario.fault_free(), fdi, s) for s in fit_seeds]
+        bad = [f.log.divergence for f in fit if f.diverged]
         if bad:
             raise SimulationError(f"an identification flight diverged: {bad[0]}")
         if progress:
-            progress(f"identification: {len(fit_logs)} fault-free flights")
-        fdi, out = identify_unit(fdi, fit_logs, scenario, ident, progress=progress)
-        report = out.to_dict()
+            progress(f"identification: {len(fit)} fault-free flights")
+        spec = scenario_spec(fdi, scenario, ident)
+        fdi, out = identify_unit(fdi, fit, spec, scenario.fdi.thresholds, progress=progress)
+        report = out
         if progress:
             progress(
                 f"identification: {len(out.informed)} of {len(out.estimates)} parameters informed, "
@@ -231,17 +242,17 @@ def calibration_for(
                 progress(f"identification: warning: {remark}")
     banks = prebuild(fdi)
     cal, first = calibrate(scenario, fdi, seeds, key=key, progress=with_eta(progress, len(seeds)))
-    if progress:
-        for w in cal.sequential.get("warnings", ()):
+    if progress and cal.sequential is not None:
+        for w in cal.sequential.warnings:
             progress(f"calibration: warning: {w}")
     sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
     params = dict(fdi.parameters) if ident is not None else {}
     cal = replace(cal, sensitivity=sens, parameters=params, identification=report)
     est = estimation_for_unit(scenario, fdi, first, cal, cal.seeds[0])
     if progress:
-        flown = est["reference_flights"]
+        flown = est.reference_flights
         progress(
-            f"fault estimation: margin level {est['level']:.1f} from {len(est['trials'])} trials"
+            f"fault estimation: margin level {est.level:.1f} from {len(est.trials)} trials"
             + (f" (reference faults flown in the truth model: {', '.join(flown)})" if flown else "")
         )
     cal = replace(cal, estimation=est)
@@ -249,30 +260,19 @@ def calibration_for(
     return cal
 
 
-def unit_of(fdi: FdiSetup, cal: Calibration) -> FdiSetup:
+def unit_of(fdi: FdiUnit, cal: Calibration) -> FdiUnit:
     """The FDI unit a calibration belongs to: with its identified parameters, when it has any."""
-    if not cal.parameters:
-        return fdi
-    return with_parameters(fdi, cal.parameters)
+    return fdi.with_parameters(cal.parameters)
 
 
-def with_parameters(fdi: FdiSetup, parameters: dict[str, float]) -> FdiSetup:
-    """The unit with some parameter values replaced (its bank is not rebuilt)."""
-    values = dict(fdi.parameters)
-    values.update(parameters)
-    nominal = fdi.model.symbolic.parameters if fdi.model.symbolic is not None else {}
-    factors = {k: (v / nominal[k] if nominal.get(k) else 1.0) for k, v in values.items()}
-    return replace(fdi, bank=fdi.bank.with_parameters(values), parameters=values, factors=factors)
-
-
-def evaluate_and_detect(result: RunResult, fdi: Any, cal: Calibration, scenario: Scenario, log: Any) -> None:
-    """Residuals of ``log`` (wrapped and tared), their flags and the detection, into ``result``."""
+def evaluate_and_detect(result: RunResult, fdi: FdiUnit, cal: Calibration, scenario: Scenario, flight: Any) -> None:
+    """Residuals of ``flight`` (wrapped and tared), their flags and the detection, into ``result``."""
     policy = scenario.fdi.thresholds
-    res = fdi.evaluate(log)
-    result.residuals = fdi.conditioned(res, log.time, policy)
+    res = fdi.evaluate(flight)
+    result.residuals = fdi.conditioned(res, flight.time, policy)
     result.flags = {n: np.asarray(v) for n, v in res.flags.items()}
     result.detection, result.ratios, result.alarms = detect(
-        log.time,
+        flight.time,
         result.residuals,
         cal.table(),
         policy.filter,
@@ -286,25 +286,28 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
     """Residuals, detection and isolation of ``result.log`` against ``cal``: the one scoring
     path of single runs and campaign runs.
 
-    Data validity (:mod:`testbed.run.validity`) checks every sensor channel first; its alarms
+    Data validity (:mod:`testbed.run.detect.validity`) checks every sensor channel first; its alarms
     count as detections (or false alarms), the samples it marks are left out of the residuals,
     and an alarm isolates to its sensor (rule ``validity``, over the isolation below).
 
     Isolation: the structural rules with the numerical fault sensitivity of the calibration
     (the first responders of each hypothesis and the direction in which they moved), then
     fault estimation over the structurally consistent hypotheses after the first alarm
-    (:mod:`testbed.run.estimation`), which names one when the data support one.
+    (:mod:`testbed.run.isolate.estimation`), which names one when the data support one.
     """
     fdi, scenario = result.fdi, result.scenario
-    assert result.log is not None
-    # data validity first: the samples it marks are NaN in the log the bank reads
-    result.validity = monitor(fdi, result.log, onset=scenario.onset)
-    log = cleaned(result.log, result.validity)
+    if result.flight is None:
+        assert result.log is not None
+        from .flights import simulated
+
+        result.flight = simulated(result.log, fdi, name=scenario.name, onset=scenario.onset)
+    log = result.flight
+    # data validity first: the producer left NaN where its checks marked; its alarms count
+    result.validity = validity_alarms(log, onset=scenario.onset)
     policy = scenario.fdi.thresholds
     if policy.sequential is not None:
-        from .sequential import SequentialCalibration, detect_sequential, flight_frames
-
-        sc = SequentialCalibration.from_json(cal.sequential)
+        sc = cal.sequential
+        assert sc is not None
         fr = flight_frames(fdi, log, policy.sequential)
         run = detect_sequential(fr, log.time, sc, fdi, policy, onset=scenario.onset)
         long = sc.length_warning(float(log.time[-1] - log.time[0]) if len(log.time) else 0.0)
@@ -362,7 +365,7 @@ def run_scenario(
         scenario = scenario.with_seed(seed)
     policy = scenario.fdi.thresholds
     streams = seed_streams(scenario.seed, policy.calibration_flights)
-    fdi = build_fdi(scenario, seed=streams["parameters"], model=model)
+    fdi = scenario_unit(scenario, seed=streams["parameters"], model=model)
     fault_models(fdi)  # a fault parameter the bank cannot express: ScenarioError before any flight
     t1 = time.perf_counter()
     if progress:
@@ -374,8 +377,9 @@ def run_scenario(
     t2 = time.perf_counter()
     hyps = hypotheses(fdi.model, fdi.declared)
     result = RunResult(scenario=scenario, seeds=streams, fdi=fdi, calibration=cal, log=None, hypotheses=hyps)
-    log = fly(scenario, streams["flight"])
-    result.log = log
+    flight = fly_flight(scenario, fdi, streams["flight"])
+    log = flight.log
+    result.log, result.flight = log, flight
     t3 = time.perf_counter()
     if progress:
         progress(f"flight: {log.time[-1]:.1f} s flown in {t3 - t2:.2f} s (seed {streams['flight']})")

@@ -95,7 +95,7 @@ def summary(result: RunResult) -> dict[str, Any]:
     out["detection_delay_s"] = _r(det.detection_delay)
     out["false_alarms"] = det.false_alarms
     out["false_alarms_per_hour"] = _r(det.false_alarms_per_hour, 2)
-    # data-validity alarms (testbed.run.validity): one per check and sensor that fired
+    # data-validity alarms (testbed.run.detect.validity): one per check and sensor that fired
     out["validity"] = [a.to_json() for a in det.validity]
     onset = sc.onset
     out["isolation"] = {
@@ -175,16 +175,16 @@ def summary(result: RunResult) -> dict[str, Any]:
         "filter": {k: getattr(flt, k) for k in flt.__dataclass_fields__},
         "in_sample_alarms": sum(cal.in_sample_alarms.values()),
     }
-    if pol.sequential is not None and cal.sequential:
+    if pol.sequential is not None and cal.sequential is not None:
         seq = cal.sequential
-        lo, hi = seq.get("rate_interval", [0.0, "inf"])
+        lo, hi = seq.rate_interval
         out["calibration"]["sequential"] = {
-            "false_alarms_per_hour": seq["rate_per_hour"],
-            "rate_interval_per_hour": [lo, None if hi == "inf" else hi],
-            "exposure_h": _r(seq["exposure_h"], 4),
-            "tested": len(seq["thresholds"]),
-            "extrapolated": sum(1 for m in seq["methods"].values() if m == "gev"),
-            "warnings": list(seq.get("warnings", [])),
+            "false_alarms_per_hour": seq.rate_per_hour,
+            "rate_interval_per_hour": [lo, hi if math.isfinite(hi) else None],
+            "exposure_h": _r(seq.exposure_h, 4),
+            "tested": len(seq.thresholds),
+            "extrapolated": sum(1 for m in seq.methods.values() if m == "gev"),
+            "warnings": list(seq.warnings),
         }
     out["bank"] = {
         "source": result.fdi.source,

@@ -201,6 +201,11 @@ class TableLog:
     def channels(self) -> list[str]:
         return list(self._columns)
 
+    @property
+    def columns(self) -> dict[str, np.ndarray]:
+        """Column name -> its values."""
+        return dict(self._columns)
+
 
 #: Names of a log's time column [s], the outputs' own (``time_s``) first.
 TIME_COLUMNS = ("time_s", "t", "time")

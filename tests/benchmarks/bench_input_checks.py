@@ -7,7 +7,7 @@ Each bad input (a bad scenario value, an unwritable results folder, a bad bindin
 truncated bank file, a bad equation in the model) is given to a fresh ``testbed run``
 process; the time to its exit-2 answer (wall clock and CPU of the child) is compared with the
 baseline of the same run: a fresh process that imports the numerical stack and sets up the
-FDI side of the same scenario (:func:`testbed.run.bank.build_fdi`: model, binding, bank,
+FDI side of the same scenario (:func:`testbed.run.unit.scenario_unit`: model, binding, bank,
 compiled kernel), the work a bad input paid for before the input checks came first. Medians
 over ``--repeats``; the machine's load average is printed (other processes skew wall times;
 CPU times much less).
@@ -38,8 +38,8 @@ fdi:
 SETUP = """
 import sys
 from testbed.config import load_scenario
-from testbed.run.bank import build_fdi
-build_fdi(load_scenario(sys.argv[1]), seed=1)
+from testbed.run.unit import scenario_unit
+scenario_unit(load_scenario(sys.argv[1]), seed=1)
 """
 
 

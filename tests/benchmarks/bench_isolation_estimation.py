@@ -2,7 +2,7 @@
 
 For each root seed, the scenario is calibrated (cached), flown and scored by the pipeline's
 one scoring path; the table gives, per seed, the structural isolation (the rules of
-testbed.run.isolation alone), the isolation by fault estimation, and the estimate against
+testbed.run.isolate.isolation alone), the isolation by fault estimation, and the estimate against
 the injected magnitude. The baseline in the same run is the structural isolation.
 
     python tests/benchmarks/bench_isolation_estimation.py [scenario] [first_seed] [count]
@@ -17,7 +17,7 @@ import sys
 from pathlib import Path
 
 from testbed.config import load_scenario
-from testbed.run.isolation import isolation_verdict
+from testbed.run.isolate.isolation import isolation_verdict
 from testbed.run.pipeline import run_scenario
 
 

@@ -9,7 +9,7 @@ from numpy.lib.stride_tricks import sliding_window_view
 
 from testbed.campaign.critical import critical_multipliers, max_kth_largest
 from testbed.config import Cusum, Persistence
-from testbed.run.detection import filtered_alarm
+from testbed.run.detect.bands import filtered_alarm
 
 LIVE = 1.0
 

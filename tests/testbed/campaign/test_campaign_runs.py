@@ -14,7 +14,8 @@ from testbed.campaign.calibration import calibration_flight, pooled_calibration
 from testbed.campaign.rows import run_one
 from testbed.campaign.setup import worker_setup
 from testbed.run import run_scenario
-from testbed.run.calibration import Calibration
+from testbed.run.calibrate.calibration import Calibration
+from testbed.run.flights import simulated
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "scenarios"
 CAMPAIGN = """\
@@ -85,6 +86,6 @@ def test_the_worker_setup_scores_like_run_scenario(campaign, tmp_path: Path) -> 
     fdi = worker_setup(campaign).fdi_for(sc, ref.seeds["parameters"])
     assert fdi.parameters == ref.fdi.parameters
     assert ref.log is not None
-    got = fdi.evaluate(ref.log).residuals
-    want = ref.fdi.evaluate(ref.log).residuals
+    got = fdi.evaluate(simulated(ref.log, fdi)).residuals
+    want = ref.fdi.evaluate(simulated(ref.log, ref.fdi)).residuals
     assert all(np.array_equal(got[n], want[n], equal_nan=True) for n in fdi.names)

@@ -13,12 +13,13 @@ import pytest
 
 from testbed.campaign import ExecutorConfig, load_campaign, run_campaign
 from testbed.run import RunResult
-from testbed.run.bank import build_fdi
-from testbed.run.calibration import Calibration, calibrate_from, calibration_flight, fly
-from testbed.run.estimation import estimation_for_unit
-from testbed.run.isolation import hypotheses
+from testbed.run.calibrate.calibration import calibrate_from, calibration_flight, read_calibration
+from testbed.run.calibrate.sensitivity import emulate
+from testbed.run.flights import fly_flight
+from testbed.run.isolate.estimation import estimation_for_unit
+from testbed.run.isolate.isolation import hypotheses
 from testbed.run.pipeline import score_flight
-from testbed.run.sensitivity import emulate
+from testbed.run.unit import scenario_unit
 
 ROOT = Path(__file__).resolve().parents[3]
 SHIPPED = ROOT / "scenarios" / "campaigns" / "mixed_faults_mc.yaml"
@@ -38,7 +39,7 @@ def test_campaign_unit_equals_the_single_run_pipeline_on_the_same_flights(tmp_pa
     # the single-run pipeline, fed the unit's parameter draw and its calibration flights
     unit = campaign.unit(0)
     base = replace(campaign.base, fdi=replace(campaign.base.fdi, parameter_error=unit.parameter_error))
-    fdi = build_fdi(base, seed=unit.parameter_seed)
+    fdi = scenario_unit(base, seed=unit.parameter_seed)
     flights, logs = [], []
     for j in range(campaign.calibration_flights):
         draw = campaign.calibration_draw(0, j)
@@ -51,23 +52,24 @@ def test_campaign_unit_equals_the_single_run_pipeline_on_the_same_flights(tmp_pa
         campaign.scenario(campaign.calibration_draw(0, 0)), fdi, logs[0], replace(cal, sensitivity=sens),
         flights[0].flight_seed,
     )  # fmt: skip
-    assert est["reference_flights"] == ["motor", "propeller"]  # flown in the truth model
+    assert est.reference_flights == ("motor", "propeller")  # flown in the truth model
     cal = replace(cal, sensitivity=sens, estimation=est)
     hyps = hypotheses(fdi.model, fdi.declared)
 
-    from_campaign = Calibration.from_json(stored)
+    from_campaign = read_calibration(stored)
     assert cal.seeds == from_campaign.seeds
     assert cal.table() == from_campaign.table()  # thresholds, bit for bit
     assert cal.in_sample_alarms == from_campaign.in_sample_alarms
     assert sens == from_campaign.sensitivity
-    assert json.loads(json.dumps(est)) == from_campaign.estimation  # noise levels and margin level
+    assert est == from_campaign.estimation  # noise levels and margin level
 
     scored = 0
     for row in result.rows:
         draw = campaign.draw(row.group, row.index)
         scenario = campaign.scenario(draw)
         single = RunResult(scenario=scenario, seeds={}, fdi=fdi, calibration=cal, log=None, hypotheses=hyps)
-        single.log = fly(scenario, draw.flight_seed)
+        single.flight = fly_flight(scenario, fdi, draw.flight_seed)
+        single.log = single.flight.log
         score_flight(single, cal)
         assert single.detection is not None and single.isolation is not None
         assert single.detection.detection_time == row.detection_time_s, row.run_id

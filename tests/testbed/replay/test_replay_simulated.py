@@ -16,7 +16,7 @@ from testbed.replay.flight import load_flight
 from testbed.replay.run import replay_flight
 from testbed.replay.unit import build_unit
 from testbed.run import run_scenario
-from testbed.run.calibration import fly
+from testbed.run.calibrate.calibration import fly
 
 ROOT = Path(__file__).resolve().parents[3]
 SCENARIO = """

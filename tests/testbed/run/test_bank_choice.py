@@ -6,8 +6,8 @@ import json
 from pathlib import Path
 
 from fdi.model.conditioning import singular_edges, uses_singular_edge
-from testbed.config import scenario_from_text
-from testbed.run.bank import resolve_bank
+from testbed.config import bank_file, scenario_from_text
+from testbed.run.unit import resolve_bank
 
 ROOT = Path(__file__).resolve().parents[3]
 SCENARIOS = ROOT / "scenarios"
@@ -36,7 +36,7 @@ def test_inline_generators_prefer_well_conditioned_matchings() -> None:
         )
     )
     scenario = scenario_from_text(text, source="inline.yaml", base=SCENARIOS)
-    names, gens, source = resolve_bank(scenario, model)
+    names, gens, source = resolve_bank(scenario.fdi.bank, model, bank_file(scenario.model))
     assert names == ["r_s22_18", "mine", "gps_east"]
     edges = singular_edges(model)
     assert gens[0].matching == gens[1].matching and not uses_singular_edge(dict(gens[1].matching), edges)

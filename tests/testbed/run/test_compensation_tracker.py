@@ -1,4 +1,4 @@
-"""The bias filter and rate-set CUSUM of :mod:`testbed.run.compensation` on synthetic frames
+"""The bias filter and rate-set CUSUM of :mod:`testbed.run.detect.compensation` on synthetic frames
 whose bias, offsets, noise and faults are known.
 
 Three residuals at 5 Hz over five-minute flights. The operating point ``u(t)`` wanders as on a
@@ -14,8 +14,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from testbed.run.compensation import BiasState, Frames, calibrate_tracker, track, whiten_tracker
-from testbed.run.extremes import rate_thresholds
+from testbed.run.calibrate.extremes import rate_thresholds
+from testbed.run.detect.compensation import Frames, calibrate_tracker, track, whiten_tracker
+from testbed.run.unit import BiasState
 
 RATE, DURATION, NOISE = 5.0, 300.0, 0.1
 BIAS = (BiasState("I", 0.5),)

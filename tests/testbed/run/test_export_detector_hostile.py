@@ -19,7 +19,8 @@ from hypothesis import HealthCheck, example, given, settings
 from fdi.testing.cdriver import compiler
 from testbed.config import Cusum, Persistence, ThresholdPolicy
 from testbed.errors import ScenarioError
-from testbed.run.calibration import Calibration, ResidualCalibration
+from testbed.run.calibrate.bands import ResidualCalibration
+from testbed.run.calibrate.calibration import Calibration
 from testbed.run.export import API_SYMBOLS, export_detector
 from tests.strategies import hostile_names
 

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from scipy.stats import chi2
 
-from testbed.run.extremes import block_maxima, rate_thresholds
+from testbed.run.calibrate.extremes import block_maxima, rate_thresholds
 
 FS = 5.0  # statistic samples per second
 BLOCK = 30.0

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from testbed.config import Cusum, Persistence, ThresholdPolicy
-from testbed.run.calibration import thresholds
-from testbed.run.detection import condition, cusum, detect, lowpass_filter, persistence
-from testbed.run.isolation import Hypothesis, candidates, isolate, isolation_verdict, signatures
+from testbed.run.calibrate.bands import thresholds
+from testbed.run.detect.bands import condition, cusum, detect, lowpass_filter, persistence
+from testbed.run.isolate.isolation import Hypothesis, candidates, isolate, isolation_verdict, signatures
 
 
 def test_persistence_needs_k_of_the_last_n() -> None:

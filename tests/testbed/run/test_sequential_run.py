@@ -12,8 +12,8 @@ import yaml
 
 from testbed.config import scenario_from_text
 from testbed.errors import TestbedError
+from testbed.run.detect.sequential import SequentialCalibration
 from testbed.run.pipeline import run_scenario
-from testbed.run.sequential import SequentialCalibration
 
 ROOT = Path(__file__).resolve().parents[3]
 
@@ -33,7 +33,8 @@ def run(tmp_path_factory):
 
 
 def test_the_calibration_sets_rate_thresholds_with_an_interval(run) -> None:
-    sc = SequentialCalibration.from_json(run.calibration.sequential)
+    sc = run.calibration.sequential
+    assert isinstance(sc, SequentialCalibration)
     assert len(sc.thresholds) >= 10 and all(h > 0 and math.isfinite(h) for h in sc.thresholds.values())
     assert set(sc.thresholds) | set(sc.excluded) == set(run.fdi.names)
     lo, hi = sc.rate_interval

@@ -21,12 +21,13 @@ import pytest
 from testbed.cli import main
 from testbed.config import Scenario, load_scenario
 from testbed.run import RunResult
-from testbed.run.bank import FdiSetup, build_fdi
-from testbed.run.calibration import Calibration, calibrate, fly
-from testbed.run.isolation import hypotheses
+from testbed.run.calibrate.calibration import Calibration, calibrate
+from testbed.run.detect.validity import validity_alarms
+from testbed.run.flights import fly, sensor_stream, simulated
+from testbed.run.isolate.isolation import hypotheses
 from testbed.run.pipeline import score_flight
 from testbed.run.results import human_summary, summary
-from testbed.run.validity import cleaned, monitor, sensor_stream
+from testbed.run.unit import FdiUnit, scenario_unit
 from testbed.truth.faults import FaultSpec
 from testbed.truth.faults.profiles import Profile
 
@@ -37,16 +38,16 @@ SEEDS = {"flight": 5, "parameters": 1, "calibration": (11, 12)}
 
 
 @pytest.fixture(scope="module")
-def unit() -> tuple[Scenario, FdiSetup, Calibration]:
+def unit() -> tuple[Scenario, FdiUnit, Calibration]:
     base = load_scenario(ROOT / "scenarios" / "propulsion_blade.yaml")
     base = replace(base, truth=replace(base.truth, duration=25.0, faults=()))
-    fdi = build_fdi(base, seed=1)
+    fdi = scenario_unit(base, seed=1)
     cal, _ = calibrate(base, fdi, (11, 12))
     return base, fdi, cal
 
 
 def _scored(
-    unit: tuple[Scenario, FdiSetup, Calibration], fault: FaultSpec | None, fdi: FdiSetup | None = None
+    unit: tuple[Scenario, FdiUnit, Calibration], fault: FaultSpec | None, fdi: FdiUnit | None = None
 ) -> RunResult:
     """The flight with ``fault`` scored by the unit (``fdi``: another FDI setup of it)."""
     base, own, cal = unit
@@ -97,7 +98,7 @@ CASES = {
 
 
 @pytest.mark.parametrize("check", list(CASES))
-def test_each_check_alarms_on_its_sensor(unit: tuple[Scenario, FdiSetup, Calibration], check: str) -> None:
+def test_each_check_alarms_on_its_sensor(unit: tuple[Scenario, FdiUnit, Calibration], check: str) -> None:
     fault, channel, window = CASES[check]
     result = _scored(unit, fault)
     det, iso = result.detection, result.isolation
@@ -136,22 +137,24 @@ def test_each_check_alarms_on_its_sensor(unit: tuple[Scenario, FdiSetup, Calibra
     assert f"data validity: validity:{check} on sensor {channel} at " in human_summary(s)
 
 
-def test_fault_free_flights_raise_no_validity_alarm(unit: tuple[Scenario, FdiSetup, Calibration]) -> None:
+def test_fault_free_flights_raise_no_validity_alarm(unit: tuple[Scenario, FdiUnit, Calibration]) -> None:
     # the full UAV model: all 22 sensor channels, in light turbulence with climbs and turns
     patrol = load_scenario(ROOT / "scenarios" / "patrol.yaml").fault_free()
-    fdi = build_fdi(patrol, seed=1)
+    fdi = scenario_unit(patrol, seed=1)
     for seed in (1, 2, 3):
         log = fly(patrol, seed)
-        v = monitor(fdi, log, onset=None)
+        flight = simulated(log, fdi)
+        v = validity_alarms(flight, onset=None)
         assert len(v.channels) == 22 and v.alarms == (), [(a.kind, a.channel) for a in v.alarms]
-        assert cleaned(log, v) is log
+        # nothing marked: the unit reads the log's channels unchanged
+        assert all(np.array_equal(flight.signals[var], log[fdi.binding.mapping[var]]) for var in flight.signals)
     result = _scored(unit, None)
     assert result.detection is not None and result.detection.validity == ()
     assert summary(result)["validity"] == []
 
 
 def test_a_validity_alarm_on_a_fault_free_flight_is_a_false_alarm(
-    unit: tuple[Scenario, FdiSetup, Calibration],
+    unit: tuple[Scenario, FdiUnit, Calibration],
 ) -> None:
     # a thermometer range that excludes the day's 288 K: every reading is out of range
     fdi = unit[1]
@@ -169,7 +172,7 @@ def test_a_validity_alarm_on_a_fault_free_flight_is_a_false_alarm(
 
 
 def test_an_intermittent_dropout_marks_only_the_missing_samples(
-    unit: tuple[Scenario, FdiSetup, Calibration],
+    unit: tuple[Scenario, FdiUnit, Calibration],
 ) -> None:
     result = _scored(unit, FaultSpec(kind="sensor_dropout", target="n_m", start=ONSET, end=ONSET + 2.0))
     assert result.detection is not None and result.validity is not None and result.log is not None

@@ -1,6 +1,6 @@
 """Isolation by fault estimation: each consistent hypothesis's fault fitted after the alarm.
 
-The structural rules of :mod:`testbed.run.isolation` say which hypotheses *can* explain the
+The structural rules of :mod:`testbed.run.isolate.isolation` say which hypotheses *can* explain the
 alarms; with noise, parameter errors and a propeller whose fault moves the same residuals as
 a current-sensor bias, several can. Here each structurally consistent hypothesis gets its
 fault parameter, declared in the model's binding file (``sensors.<channel>.estimate``,
@@ -70,14 +70,15 @@ from fdi.fault_estimation import (
 from fdi.identify import autocorrelation_time
 from testbed.errors import ScenarioError
 
+from ..calibrate.calibration import EstimationCalibration, EstimationTrial
 from .isolation import Hypothesis, Isolation, _eq_key, candidates, signatures
 
 if TYPE_CHECKING:  # pragma: no cover
     from testbed.config import Scenario, ThresholdPolicy
-    from testbed.truth import FlightLog
+    from testbed.signals.flight import Flight
 
-    from .bank import FdiSetup
-    from .calibration import Calibration
+    from ..calibrate.calibration import Calibration
+    from ..unit import FdiUnit
 
 REFERENCE = 5.0  #: tare window before the fault [s]
 LEAD = 0.5  #: the fault is taken to start this long before the first alarm [s]
@@ -89,7 +90,7 @@ MIN_LEVEL = 10.0  #: the margin level never goes below this (2 log LR: odds of a
 SETTLE = 10.0  #: the bank runs from this long before the reference window [s]
 
 
-def fault_models(fdi: FdiSetup) -> dict[str, tuple[FaultModel, ...]]:
+def fault_models(fdi: FdiUnit) -> dict[str, tuple[FaultModel, ...]]:
     """Hypothesis -> its fault models, from the binding (those the bank sees at all).
 
     Raises
@@ -137,7 +138,7 @@ def fault_models(fdi: FdiSetup) -> dict[str, tuple[FaultModel, ...]]:
     return out
 
 
-def turn_on_biases(fdi: FdiSetup) -> dict[str, tuple[tuple[str, ...], float]]:
+def turn_on_biases(fdi: FdiUnit) -> dict[str, tuple[tuple[str, ...], float]]:
     """Sensor -> (the bank inputs it feeds, its datasheet turn-on bias std): the nuisance
     biases every hypothesis is fitted with (binding ``sensors.<channel>.bias_std``)."""
     declared = fdi.declared
@@ -150,15 +151,6 @@ def turn_on_biases(fdi: FdiSetup) -> dict[str, tuple[tuple[str, ...], float]]:
     return out
 
 
-def _noise(cal: Calibration) -> dict[str, NoiseLevel]:
-    return {n: NoiseLevel(float(s), float(t)) for n, (s, t) in cal.estimation.get("noise", {}).items()}
-
-
-def _correlation(cal: Calibration) -> ResidualCorrelation | None:
-    c = cal.estimation.get("correlation")
-    return ResidualCorrelation.from_json(c) if c else None
-
-
 def _pseudo_alarms(time: np.ndarray, live_from: float) -> list[float]:
     lo = live_from + REFERENCE + LEAD
     hi = float(time[-1]) - WINDOW
@@ -168,13 +160,13 @@ def _pseudo_alarms(time: np.ndarray, live_from: float) -> list[float]:
 
 
 def _emulated_data(
-    fdi: FdiSetup, log: FlightLog, h: str, t_fault: float, sig: dict[str, np.ndarray]
+    fdi: FdiUnit, flight: Flight, h: str, t_fault: float, sig: dict[str, np.ndarray]
 ) -> tuple[dict[str, float], dict[str, np.ndarray]] | None:
     """(parameter changes from ``t_fault``, signals) with hypothesis ``h``'s reference fault
     from ``t_fault``, or None."""
-    from .sensitivity import parameter_faults
+    from ..calibrate.sensitivity import parameter_faults
 
-    after = log.time >= t_fault
+    after = flight.time >= t_fault
     declared = fdi.declared
     if h.startswith("sensor:"):
         ch = h.removeprefix("sensor:")
@@ -194,23 +186,23 @@ def _emulated_data(
     return changes, sig
 
 
-def reference_onset(log: FlightLog, policy: ThresholdPolicy) -> float | None:
+def reference_onset(flight: Flight, policy: ThresholdPolicy) -> float | None:
     """Where calibration starts its reference faults on a calibration flight [s]: the middle
     pseudo alarm less the lead; None on a flight too short to calibrate estimation."""
-    times = _pseudo_alarms(np.asarray(log.time), policy.live_from)
+    times = _pseudo_alarms(np.asarray(flight.time), policy.live_from)
     return times[len(times) // 2] - LEAD if times else None
 
 
-def fly_reference_faults(scenario: Scenario, fdi: FdiSetup, seed: int, onset: float) -> dict[str, FlightLog]:
+def fly_reference_faults(scenario: Scenario, fdi: FdiUnit, seed: int, onset: float) -> dict[str, Flight]:
     """The calibration flight of ``seed`` flown again in the truth model with each component's
     reference fault (binding ``components.<name>.estimate.reference``: the first truth fault
-    kind and target of the component) from ``onset``; hypothesis -> its flight log. Flights
+    kind and target of the component) from ``onset``; hypothesis -> its flight. Flights
     that diverge are left out."""
     from testbed.truth import FaultSpec
 
-    from .calibration import fly
+    from ..flights import fly_flight
 
-    out: dict[str, FlightLog] = {}
+    out: dict[str, Flight] = {}
     base = scenario.fault_free()
     for name, comp in fdi.declared.components.items():
         est = comp.estimate
@@ -218,58 +210,53 @@ def fly_reference_faults(scenario: Scenario, fdi: FdiSetup, seed: int, onset: fl
             continue
         kind, targets = next(iter(comp.faults.items()))
         spec = FaultSpec(kind=kind, target=targets[0], start=float(onset), magnitude=float(est.reference))
-        log = fly(replace(base, truth=replace(base.truth, faults=(spec,))), seed)
-        if not log.diverged:
-            out[name] = log
+        flight = fly_flight(replace(base, truth=replace(base.truth, faults=(spec,))), fdi, seed)
+        if not flight.diverged:
+            out[name] = flight
     return out
 
 
 def estimation_for_unit(
-    scenario: Scenario, fdi: FdiSetup, log: FlightLog, cal: Calibration, seed: int
-) -> dict[str, Any]:
+    scenario: Scenario, fdi: FdiUnit, flight: Flight, cal: Calibration, seed: int
+) -> EstimationCalibration:
     """The estimation block of a unit's calibration as runs and campaigns make it: on its
-    calibration flight ``log`` (flown with ``seed``), with the components' reference faults
+    calibration flight ``flight`` (flown with ``seed``), with the components' reference faults
     flown again in the truth model (:func:`fly_reference_faults`)."""
     from .isolation import hypotheses
 
     policy = scenario.fdi.thresholds
-    onset = reference_onset(log, policy)
+    onset = reference_onset(flight, policy)
     truth = fly_reference_faults(scenario, fdi, seed, onset) if onset is not None else {}
     est = calibrate_estimation(
-        fdi, log, cal, policy, hypotheses(fdi.model, fdi.declared),
+        fdi, flight, cal, policy, hypotheses(fdi.model, fdi.declared),
         model_error=scenario.fdi.parameter_error, truth=truth,
     )  # fmt: skip
-    est["reference_flights"] = sorted(truth)
-    return est
+    return replace(est, reference_flights=tuple(sorted(truth)))
 
 
 def calibrate_estimation(
-    fdi: FdiSetup,
-    log: FlightLog,
+    fdi: FdiUnit,
+    flight: Flight,
     cal: Calibration,
     policy: ThresholdPolicy,
     hyps: Sequence[Hypothesis],
     *,
     model_error: float,
-    truth: Mapping[str, FlightLog] | None = None,
-) -> dict[str, Any]:
+    truth: Mapping[str, Flight] | None = None,
+) -> EstimationCalibration:
     """The estimation block of a calibration: noise levels, their correlation, the margin
     level and the model error (module docstring), from a fault-free calibration flight of
     the unit; ``model_error`` is the unit's parameter error margin; ``truth``: the same
     flight with reference faults flown in the truth model (:func:`fly_reference_faults`),
     ranked like the emulated ones."""
     models = fault_models(fdi)
-    times = _pseudo_alarms(np.asarray(log.time), policy.live_from)
+    times = _pseudo_alarms(np.asarray(flight.time), policy.live_from)
     if not times or not models:
-        return {
-            "noise": {},
-            "level": math.inf,
-            "trials": [],
-            "model_error": model_error,
-            "note": "flight too short to calibrate estimation",
-        }
-    sig = fdi.binding.signals_from(log, fdi.bank.inputs)
-    healthy = fdi.bank.run(log.time, sig).residuals
+        why = "flight too short to calibrate estimation" if models else "no hypothesis has a fault parameter"
+        return EstimationCalibration(level=math.inf, model_error=model_error, note=why)
+    time = np.asarray(flight.time)
+    sig = flight.inputs(fdi.bank.inputs)
+    healthy = fdi.bank.run(time, sig).residuals
     angles = fdi.angle_residuals
     usable = [n for n, c in cal.residuals.items() if not c.excluded]
     noise: dict[str, list[float]] = {}
@@ -278,8 +265,8 @@ def calibrate_estimation(
         parts = []
         for ta in times:
             t_f = ta - LEAD
-            ref = (log.time >= t_f - REFERENCE) & (log.time < t_f)
-            win = (log.time >= ta) & (log.time <= ta + WINDOW)
+            ref = (time >= t_f - REFERENCE) & (time < t_f)
+            win = (time >= ta) & (time <= ta + WINDOW)
             x = np.asarray(healthy[n], dtype=float)
             d = x[win] - float(np.nanmean(x[ref]))
             parts.append(np.angle(np.exp(1j * d)) if n in angles else d)
@@ -298,11 +285,11 @@ def calibrate_estimation(
     # the flight's own turn-on biases are fitted out of the truth-flown trials only (the
     # emulated ones are many, and a level set without them errs on the cautious side)
     nuisance = turn_on_biases(fdi)
-    trials: list[dict[str, Any]] = []
+    trials: list[EstimationTrial] = []
     worst = 0.0
     for i, ta in enumerate(times):
         fit = FaultFit(
-            fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, ta + WINDOW),
+            fdi.bank, time, sig, onset=ta - LEAD, window=(ta, ta + WINDOW),
             reference=REFERENCE, settle=SETTLE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
             correlation=corr,
         )  # fmt: skip
@@ -311,16 +298,16 @@ def calibrate_estimation(
         if len(ff) >= 2:
             m = min(fit.scaled_margins([v for _, _, v in ff])[1:])
             worst = max(worst, m)
-            trials.append({"alarm": ta, "truth": None, "best": ff[0][0], "margin": round(m, 3)})
+            trials.append(EstimationTrial(alarm=ta, best=ff[0][0], margin=round(m, 3)))
         if i != len(times) // 2:
             continue
         # reference faults at the middle pseudo alarm, emulated in the FDI bank and flown in
         # the truth model, ranked as a run ranks them
-        trial_data = [(h, "emulated", _emulated_data(fdi, log, h, ta - LEAD, sig)) for h in models]
+        trial_data = [(h, "emulated", _emulated_data(fdi, flight, h, ta - LEAD, sig)) for h in models]
         trial_data += [
-            (h, "truth", ({}, fdi.binding.signals_from(tl, fdi.bank.inputs)))
+            (h, "truth", ({}, tl.inputs(fdi.bank.inputs)))
             for h, tl in (truth or {}).items()
-            if h in models and len(tl.time) == len(log.time)
+            if h in models and len(tl.time) == len(time)
         ]
         for h, source, data in trial_data:
             if data is None:
@@ -332,12 +319,10 @@ def calibrate_estimation(
                 continue  # the reference fault is not detected here: nothing to isolate
             pool = [g for g in candidates(trig, hyps, sigs)[0] if g in models]
             if h not in pool:
-                trials.append(
-                    {"alarm": ta, "truth": h, "source": source, "best": None, "note": "not structurally consistent"}
-                )
+                trials.append(EstimationTrial(alarm=ta, truth=h, source=source, note="not structurally consistent"))
                 continue
             emulated = FaultFit(
-                fdi.bank, log.time, fsig, onset=ta - LEAD, window=(ta, ta + WINDOW),
+                fdi.bank, time, fsig, onset=ta - LEAD, window=(ta, ta + WINDOW),
                 reference=REFERENCE, settle=SETTLE, noise=levels, wrap=sorted(angles), decimate=DECIMATE,
                 correlation=corr, changes=changes, nuisance=nuisance if source == "truth" else None,
             )  # fmt: skip
@@ -347,26 +332,27 @@ def calibrate_estimation(
             confident_error = ranking.margins()[h] if ranked[0].hypothesis != h else 0.0
             worst = max(worst, confident_error)
             trials.append(
-                {
-                    "alarm": ta,
-                    "truth": h,
-                    "source": source,
-                    "best": ranked[0].hypothesis,
-                    "pool": len(pool),
-                    "margin": round(ranking.margin(), 3) if len(ranked) > 1 else None,
-                    "confident_error": round(confident_error, 3),
-                }
+                EstimationTrial(
+                    alarm=ta,
+                    truth=h,
+                    source=source,
+                    best=ranked[0].hypothesis,
+                    pool=len(pool),
+                    margin=round(ranking.margin(), 3) if len(ranked) > 1 else None,
+                    confident_error=round(confident_error, 3),
+                )
             )
-    level = max(MIN_LEVEL, worst)
-    return {
-        "noise": noise,
-        "correlation": corr.to_json(),
-        "effective_residuals": round(corr.effective(), 3),
-        "level": level,
-        "model_error": model_error,
-        "trials": trials,
-        "window": {"reference": REFERENCE, "lead": LEAD, "fit": WINDOW},
-    }
+    stored = corr.to_json()  # the matrix to 4 decimals: what a cached calibration holds
+    return EstimationCalibration(
+        level=max(MIN_LEVEL, worst),
+        model_error=model_error,
+        noise={n: (float(a), float(b)) for n, (a, b) in noise.items()},
+        correlation_names=tuple(stored["names"]),
+        correlation=tuple(tuple(float(x) for x in row) for row in stored["matrix"]),
+        effective_residuals=round(corr.effective(), 3),
+        trials=tuple(trials),
+        window={"reference": REFERENCE, "lead": LEAD, "fit": WINDOW},
+    )
 
 
 def _alarms(x: np.ndarray, fit: FaultFit, c: Any, ta: float, angle: bool) -> bool:
@@ -471,8 +457,8 @@ class EstimatedIsolation:
 
 
 def estimate_isolation(
-    fdi: FdiSetup,
-    log: FlightLog,
+    fdi: FdiUnit,
+    flight: Flight,
     cal: Calibration,
     first_alarms: Mapping[str, float | None],
     hyps: Sequence[Hypothesis],
@@ -481,19 +467,20 @@ def estimate_isolation(
     """Isolation by fault estimation after the first alarm (module docstring). Without an
     alarm, a calibrated estimation block, or an estimable consistent hypothesis, the
     structural isolation ``fallback`` stands (and the note says why)."""
-    level = float(cal.estimation.get("level", math.inf)) if cal.estimation else math.inf
+    est = cal.estimation
+    level = float(est.level) if est is not None else math.inf
     times = [t for t in first_alarms.values() if t is not None]
     if not times:
         return EstimatedIsolation(fallback, None, (), (), level, None, "no alarm")
-    if not cal.estimation:
+    if est is None:
         return EstimatedIsolation(
             fallback, None, (), (), level, None, "the calibration has no estimation block"
         )
-    if not cal.estimation.get("noise"):
-        why = cal.estimation.get("note") or "the calibration has no residual noise levels"
+    if not est.noise:
+        why = est.note or "the calibration has no residual noise levels"
         return EstimatedIsolation(fallback, None, (), (), level, None, why)
     ta = min(times)
-    t_end = min(ta + WINDOW, float(log.time[-1]))
+    t_end = min(ta + WINDOW, float(flight.time[-1]))
     if t_end - ta < MIN_WINDOW:
         return EstimatedIsolation(
             fallback, None, (), (), level, None, f"less than {MIN_WINDOW:g} s after the alarm"
@@ -516,19 +503,19 @@ def estimate_isolation(
             (ta, t_end),
             "no consistent hypothesis is estimable",
         )
-    sig = fdi.binding.signals_from(log, fdi.bank.inputs)
+    sig = flight.inputs(fdi.bank.inputs)
     try:
         fit = FaultFit(
-            fdi.bank, log.time, sig, onset=ta - LEAD, window=(ta, t_end), reference=REFERENCE, settle=SETTLE,
-            noise=_noise(cal), wrap=sorted(fdi.angle_residuals), decimate=DECIMATE,
-            correlation=_correlation(cal), nuisance=turn_on_biases(fdi),
+            fdi.bank, np.asarray(flight.time), sig, onset=ta - LEAD, window=(ta, t_end), reference=REFERENCE,
+            settle=SETTLE, noise=est.levels, wrap=sorted(fdi.angle_residuals), decimate=DECIMATE,
+            correlation=est.residual_correlation, nuisance=turn_on_biases(fdi),
         )  # fmt: skip
     except AnalysisError as exc:  # no usable residual or no reference window before the alarm
         return EstimatedIsolation(
             fallback, None, tuple(pool), unestimated, level, (ta, t_end), str(exc).removeprefix("fault estimation: ")
         )
     flat = [m for h in estimable for m in models[h]]
-    e = float(cal.estimation.get("model_error", 0.0))
+    e = float(est.model_error)
     ranking = with_parameter_uncertainty(fit.rank(flat), flat, e / math.sqrt(3.0))
     v = verdict(ranking, level, model_error=e)
     by_name = {h.name: h for h in hyps}

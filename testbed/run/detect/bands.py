@@ -244,7 +244,7 @@ class RunDetection:
     detection_time: float | None
     false_alarms: int
     false_alarm_window: float  #: seconds in which an alarm is false: settling to onset (or end)
-    #: data-validity alarms (testbed.run.validity.ValidityAlarm), counted in the detection
+    #: data-validity alarms (testbed.run.detect.validity.ValidityAlarm), counted in the detection
     #: time and the false alarms like residual alarms
     validity: tuple[Any, ...] = ()
 

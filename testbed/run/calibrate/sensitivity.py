@@ -28,16 +28,16 @@ from concurrent.futures import Future, ThreadPoolExecutor
 import numpy as np
 
 from testbed.config import ThresholdPolicy
-from testbed.truth import FlightLog
+from testbed.signals.flight import Flight
 
-from .bank import FdiSetup
+from ..unit import FdiUnit
 from .calibration import Calibration
 
 KAPPA = 0.5
 MIN_RESPONSE = 0.25  #: below a quarter of a threshold, a residual is not a responder at all
 
 
-def parameter_faults(fdi: FdiSetup) -> dict[str, dict[str, float]]:
+def parameter_faults(fdi: FdiUnit) -> dict[str, dict[str, float]]:
     """Hypothesis -> the FDI parameter changes that emulate it (binding ``emulate.parameters``)."""
     p = fdi.parameters
     out = {}
@@ -54,7 +54,7 @@ def parameter_faults(fdi: FdiSetup) -> dict[str, dict[str, float]]:
     return out
 
 
-def one_way(fdi: FdiSetup) -> frozenset[str]:
+def one_way(fdi: FdiUnit) -> frozenset[str]:
     """Hypotheses emulated in their only physical direction (binding ``emulate.one_way``);
     the others (biases, jams) may have either sign."""
     return frozenset(
@@ -62,11 +62,11 @@ def one_way(fdi: FdiSetup) -> frozenset[str]:
     )
 
 
-def prebuild(fdi: FdiSetup) -> dict[str, Future]:
+def prebuild(fdi: FdiUnit) -> dict[str, Future]:
     """Start building the parameter-fault banks in background threads (their C compiler runs
     while the calibration flights fly)."""
     pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="fdi-emulation-bank")
-    futures = {h: pool.submit(fdi.with_parameters, changes) for h, changes in parameter_faults(fdi).items()}
+    futures = {h: pool.submit(fdi.bank_with, changes) for h, changes in parameter_faults(fdi).items()}
     pool.shutdown(wait=False)
     return futures
 
@@ -98,8 +98,8 @@ def _response(
 
 
 def emulate(
-    fdi: FdiSetup,
-    log: FlightLog,
+    fdi: FdiUnit,
+    flight: Flight,
     cal: Calibration,
     policy: ThresholdPolicy,
     *,
@@ -113,21 +113,20 @@ def emulate(
     the FDI unit. ``banks`` may hold the parameter-fault banks already being built
     (:func:`prebuild`).
     """
-    live = log.time >= policy.live_from
+    live = flight.time >= policy.live_from
     unit = 2.0 * policy.sequential.drift if policy.sequential is not None else None
-    base = fdi.evaluate(log)
+    base = fdi.evaluate(flight)
     healthy = base.residuals
     inputs = set(fdi.bank.inputs)
     angles = fdi.angle_residuals
     out: dict[str, dict[str, float]] = {}
-    sig = fdi.binding.signals_from(log, fdi.bank.inputs)
-    channels = fdi.declared.channels  # the model variables each sensor channel feeds
+    sig = flight.inputs(fdi.bank.inputs)
     for channel, entry in fdi.declared.sensors.items():
-        fed = [v for v in inputs if channels.get(v) == channel]
+        fed = [v for v in fdi.bank.inputs if v in fdi.declared.variables_of(channel)]
         if not fed:
             continue
         biased = {v: np.where(live, sig[v] + entry.fault_size, sig[v]) for v in fed}
-        res = fdi.bank.run(log.time, {**sig, **biased})
+        res = fdi.bank.run(flight.time, {**sig, **biased})
         out[f"sensor:{channel}"] = _response(healthy, res.residuals, live, cal, angles, unit)
     k0 = int(np.argmax(live)) if live.any() else 0
     for name, comp in fdi.declared.components.items():
@@ -135,12 +134,12 @@ def emulate(
         if var is not None and var in inputs:
             u = sig[var]
             jam = np.where(live, 2.0 * u - u[k0], u)
-            res = fdi.bank.run(log.time, {**sig, var: jam})
+            res = fdi.bank.run(flight.time, {**sig, var: jam})
             out[name] = _response(healthy, res.residuals, live, cal, angles, unit)
     banks = dict(banks or {})
     for h, changes in parameter_faults(fdi).items():
-        bank = banks[h].result() if h in banks else fdi.with_parameters(changes)
-        out[h] = _response(healthy, bank.run(log.time, sig).residuals, live, cal, angles, unit)
+        bank = banks[h].result() if h in banks else fdi.bank_with(changes)
+        out[h] = _response(healthy, bank.run(flight.time, sig).residuals, live, cal, angles, unit)
     if progress:
         progress(f"fault sensitivity: {len(out)} hypotheses emulated on a calibration flight")
     return out

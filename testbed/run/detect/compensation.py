@@ -31,7 +31,7 @@ moderate turbulence and the false-alarm rate holds in each.
 Frames. Residuals and sensitivities are averaged over frames of ``1 / rate`` seconds (a frame
 is known at its last sample); angles are wrapped and averaged circularly.
 
-Thresholds are set for a false-alarm rate per flight hour (:mod:`testbed.run.extremes`).
+Thresholds are set for a false-alarm rate per flight hour (:mod:`testbed.run.calibrate.extremes`).
 
 References
 ----------
@@ -51,29 +51,7 @@ import numpy as np
 
 from fdi.noise import ARModel, fit_ar
 
-from .bank import FdiSetup
-
-
-@dataclass(frozen=True)
-class BiasState:
-    """A bias the filter estimates: the known variable it sits on, its prior, its wander."""
-
-    variable: str
-    std: float
-    tau: float | None = None
-
-
-def bias_states(fdi: FdiSetup) -> tuple[BiasState, ...]:
-    """The biases of the bank's measured inputs, from the binding's datasheet figures."""
-    out = []
-    inputs = set(fdi.bank.inputs)
-    channels = fdi.declared.channels
-    for channel, entry in fdi.declared.sensors.items():
-        if entry.bias_std is None:
-            continue
-        for var in sorted(v for v in inputs if channels.get(v) == channel):
-            out.append(BiasState(var, float(entry.bias_std), entry.bias_tau))
-    return tuple(out)
+from ..unit import BiasState, FdiUnit
 
 
 @dataclass(frozen=True)
@@ -104,7 +82,7 @@ def _frame(x: np.ndarray, k: int, angle: bool) -> tuple[np.ndarray, np.ndarray]:
     return mean, spread
 
 
-def frames(fdi: FdiSetup, time: np.ndarray, signals: Mapping[str, np.ndarray], rate: float) -> Frames:
+def frames(unit: FdiUnit, time: np.ndarray, signals: Mapping[str, np.ndarray], rate: float) -> Frames:
     """The frames of one flight: the bank's raw residuals and their bias sensitivities.
 
     One bank run for the residuals and one per bias (its signal shifted by the bias's 1-sigma).
@@ -112,19 +90,19 @@ def frames(fdi: FdiSetup, time: np.ndarray, signals: Mapping[str, np.ndarray], r
     t = np.asarray(time, dtype=float)
     dt = float(t[1] - t[0]) if len(t) > 1 else 1.0
     k = max(1, round(1.0 / (rate * dt)))
-    angles = fdi.angle_residuals
-    base = fdi.bank.run(t, signals).residuals
+    angles = unit.angle_residuals
+    base = unit.bank.run(t, signals).residuals
     res: dict[str, np.ndarray] = {}
     spread: dict[str, np.ndarray] = {}
-    for n in fdi.names:
+    for n in unit.names:
         x = np.asarray(base[n], dtype=float)
         if n in angles:
             x = np.angle(np.exp(1j * x))
         res[n], spread[n] = _frame(x, k, n in angles)
-    sens: dict[str, dict[str, np.ndarray]] = {n: {} for n in fdi.names}
-    for b in bias_states(fdi):
-        shifted = fdi.bank.run(t, {**signals, b.variable: np.asarray(signals[b.variable]) + b.std}).residuals
-        for n in fdi.names:
+    sens: dict[str, dict[str, np.ndarray]] = {n: {} for n in unit.names}
+    for b in unit.biases:
+        shifted = unit.bank.run(t, {**signals, b.variable: np.asarray(signals[b.variable]) + b.std}).residuals
+        for n in unit.names:
             d = np.asarray(shifted[n], dtype=float) - np.asarray(base[n], dtype=float)
             if n in angles:
                 d = np.angle(np.exp(1j * d))

@@ -10,7 +10,7 @@ matrix, columns OR-ed).
 With ``T`` the residuals that have alarmed so far, a hypothesis ``h`` *explains* the alarms
 when ``T`` is a subset of ``sig(h)`` (the fault signature matrix). Its *first responders*
 are the residuals that respond most strongly to an emulated fault of ``h``
-(:mod:`testbed.run.sensitivity`); if ``h`` were true they would alarm first. The candidates
+(:mod:`testbed.run.calibrate.sensitivity`); if ``h`` were true they would alarm first. The candidates
 are, in order of preference (the first non-empty rule wins):
 
 1. ``confirmed``: hypotheses that explain the alarms, whose first responders have all
@@ -31,10 +31,14 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 from fdi.model import StructuralModel
 
 if TYPE_CHECKING:  # pragma: no cover
     from testbed.config import ModelBinding
+
+    from ..detect.validity import ValidityAlarm
 
 
 @dataclass(frozen=True)
@@ -76,7 +80,7 @@ class Isolation:
     components: tuple[str, ...]
     time: float | None  #: when the candidate set settled [s]
     #: "confirmed", "consistent", "structural" or "best-cover"; after fault estimation
-    #: "estimated", "ambiguous" or "estimated-structural" (testbed.run.estimation); "" if no alarm
+    #: "estimated", "ambiguous" or "estimated-structural" (testbed.run.isolate.estimation); "" if no alarm
     rule: str
     history: tuple[tuple[float, tuple[str, ...]], ...]  #: (time, candidates) at every change
 
@@ -188,3 +192,26 @@ def isolation_verdict(
         "injected_is_candidate": bool(hit),
         "other_components": others,
     }
+
+
+def validity_isolation(alarms: Sequence[ValidityAlarm], hyps: Sequence[Hypothesis]) -> Isolation | None:
+    """The isolation a validity alarm gives: the sensors whose channels alarmed (in order of
+    first alarm, rule ``validity``); None without an alarm on a channel with a hypothesis."""
+    by_name = {h.name: h for h in hyps}
+    history: list[tuple[float, tuple[str, ...]]] = []
+    current: tuple[str, ...] = ()
+    for a in sorted(alarms, key=lambda a: a.first_alarm if a.first_alarm is not None else np.inf):
+        if a.first_alarm is None or a.hypothesis not in by_name or a.hypothesis in current:
+            continue
+        current = (*current, a.hypothesis)
+        history.append((a.first_alarm, current))
+    if not current:
+        return None
+    return Isolation(
+        candidates=current,
+        equations=tuple(sorted({e for c in current for e in by_name[c].equations}, key=_eq_key)),
+        components=tuple(sorted({by_name[c].component for c in current})),
+        time=history[-1][0],
+        rule="validity",
+        history=tuple(history),
+    )
