@@ -299,7 +299,7 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
     log = result.log
     assert log is not None
     policy = scenario.fdi.thresholds
-    score_flight(result, calibration)
+    score_flight(result)
     det, ratios, iso = result.detection, result.ratios, result.isolation
     assert det is not None and iso is not None
     est = result.estimation.to_json() if result.estimation is not None else {}
@@ -382,15 +382,15 @@ def run_one(campaign: Campaign, calibrations: Sequence[Calibration], group: Grou
             "calibration": calibration.seeds,
         }
         result = RunResult(
-            scenario=scenario,
-            seeds=seeds,
+            name=scenario.name,
             fdi=fdi,
             calibration=calibration,
-            log=None,
+            policy=scenario.fdi.thresholds,
+            scenario=scenario,
+            seeds=seeds,
             hypotheses=setup.hypotheses,
         )
         result.flight = fly_flight(scenario, fdi, draw.flight_seed)
-        result.log = result.flight.log
         t2 = time.perf_counter()
         timing = {"setup": t1 - t0, "flight": t2 - t1}
         if result.log.diverged:

@@ -79,10 +79,9 @@ def run(args: argparse.Namespace) -> int:
     from testbed.errors import ScenarioError
     from testbed.replay.calibrate import calibrate_replay
     from testbed.replay.flight import load_flight
-    from testbed.replay.results import human_summary, summary, write_results
     from testbed.replay.run import replay_flight
     from testbed.replay.structure import what_logs_show
-    from testbed.replay.unit import build_unit
+    from testbed.run.results import human_summary, write_results
 
     t0 = time.perf_counter()
 
@@ -104,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
     if args.format is not None and len(args.format) != len(args.logs):
         raise ScenarioError(f"--format: give one per LOG ({len(args.logs)}), got {len(args.format)}")
     replayed = {p.resolve() for p in args.logs}
-    unit = build_unit(args.model, binding=args.binding, bank=args.bank)
+    unit = _unit(args)
     knowns = tuple(unit.model.knowns)
     # read everything before writing anything: bad input leaves no trace
     flight = load_flight(list(args.logs), unit.declared, unit.units, knowns, formats=args.format)
@@ -122,10 +121,10 @@ def run(args: argparse.Namespace) -> int:
     cal = calibrate_replay(
         unit, cal_flights, results=args.out, identify=not args.no_identify, only=runnable, progress=progress
     )
-    result = replay_flight(unit, flight, cal)
     structure = what_logs_show(unit.model, unit.declared, flight.logged)
-    folder = write_results(result, args.out, plot=not args.no_plot, structure=structure)
-    s = summary(result, structure=structure)
+    result = replay_flight(unit, flight, cal, structure=structure)
+    folder = write_results(result, args.out, plot=not args.no_plot)
+    s = result.summary()
     if args.json:
         print(json.dumps(s, indent=1, default=str))
     else:
@@ -134,13 +133,32 @@ def run(args: argparse.Namespace) -> int:
     return 0 if s["verdict"]["pass"] else 1
 
 
+def _unit(args: argparse.Namespace):  # -> FdiUnit
+    from testbed.errors import ScenarioError
+    from testbed.run.unit import build_unit
+
+    try:
+        return build_unit(args.model, binding=args.binding, bank=args.bank)
+    except ScenarioError as exc:
+        msg = str(exc)
+        for prefix, option in (("model: ", "--model: "), ("bank: ", "--bank: "), ("model file", "--model: model file")):
+            if msg.startswith(prefix):
+                msg = option + msg[len(prefix) :]
+        raise ScenarioError(msg) from None
+
+
 def _write_bank(args: argparse.Namespace) -> int:
     from fdi.model import load_model
     from testbed.config.binding import load_binding
     from testbed.replay.structure import log_bank
-    from testbed.replay.unit import model_path
+    from testbed.run.unit import model_path
 
-    path = model_path(args.model)
+    try:
+        path = model_path(args.model)
+    except Exception as exc:
+        from testbed.errors import ScenarioError
+
+        raise ScenarioError(f"--model: {exc}") from None
     model = load_model(path)
     binding = load_binding(model, path, args.binding, truth=False)
     info = log_bank(model, binding, args.write_bank)
@@ -151,9 +169,7 @@ def _write_bank(args: argparse.Namespace) -> int:
 def _dataset(args: argparse.Namespace, progress) -> int:
     from testbed.errors import ScenarioError
     from testbed.replay.evaluate import evaluate_dataset
-    from testbed.replay.results import write_results
-    from testbed.replay.structure import what_logs_show
-    from testbed.replay.unit import build_unit
+    from testbed.run.results import write_results
 
     kind, folder = args.dataset
     if kind != "alfa":
@@ -161,19 +177,11 @@ def _dataset(args: argparse.Namespace, progress) -> int:
     if args.logs or args.calibrate:
         raise ScenarioError("--dataset evaluates a whole folder: give no LOG and no --calibrate")
     on = tuple(s.strip() for s in args.calibrate_on.split(",") if s.strip())
-    unit = build_unit(args.model, binding=args.binding, bank=args.bank)
+    unit = _unit(args)
     out = Path(args.out)
 
     def keep(d, result) -> None:
-        structure = what_logs_show(unit.model, unit.declared, result.flight.logged)
-        write_results(
-            result,
-            out / "flights",
-            plot=not args.no_plot,
-            failure=d.failure,
-            run="replay",
-            structure=structure,
-        )
+        write_results(result, out / "flights", plot=not args.no_plot, run="replay")
 
     res = evaluate_dataset(unit, Path(folder), calibrate_on=on, results=out, progress=progress, keep=keep)
     out.mkdir(parents=True, exist_ok=True)

@@ -300,27 +300,25 @@ class LogIdentify:
 @dataclass(frozen=True)
 class LogMap:
     """How recorded logs feed the model: the log formats, the replay threshold policy, the
-    identification of the parameters on fault-free logs, and ``failures``: the failure types a
-    dataset labels (``engine``, ``aileron``) -> the binding's components they are a fault of
-    (for scoring and for the structural question which of them the logs can reveal)."""
+    identification of the parameters on fault-free logs, ``model_error``: the relative error
+    left in the identified parameters (the model-error floor of isolation by fault estimation,
+    as a scenario's ``fdi.parameter_error``), and ``failures``: the failure types a dataset
+    labels (``engine``, ``aileron``) -> the binding's components they are a fault of (for
+    scoring and for the structural question which of them the logs can reveal)."""
 
     __pydantic_config__ = CONFIG
     formats: dict[str, LogFormat]
     thresholds: ThresholdPolicy = field(default_factory=ThresholdPolicy)
     identify: LogIdentify = field(default_factory=LogIdentify)
     frozen: Annotated[float, Spec(gt=0, unit="s", doc="default frozen-value limit")] = 5.0
+    model_error: Annotated[
+        float, Spec(ge=0, le=1, doc="relative error of the identified parameters (estimation's floor)")
+    ] = 0.1
     failures: dict[str, tuple[str, ...]] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if not self.formats:
             raise ScenarioError("logs.formats needs at least one log format")
-        if self.thresholds.sequential is not None:
-            # the sequential test (testbed.run.detect.sequential) runs on a scenario's FDI unit, not yet
-            # on a replay's: refuse it here rather than deep in the calibration
-            raise ScenarioError(
-                "thresholds.sequential: testbed replay does not run the sequential test yet "
-                "(leave it out: replay calibrates the per-sample thresholds)"
-            )
 
     def check(self, model: StructuralModel, fail: Callable[[str, str], ScenarioError]) -> None:
         """Check every format against ``model`` (variables known, units convertible)."""

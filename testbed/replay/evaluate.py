@@ -43,12 +43,13 @@ import numpy as np
 from scipy.stats import chi2, norm
 
 from testbed.errors import ScenarioError
+from testbed.run.results import RunResult
+from testbed.run.unit import FdiUnit
 
 from .calibrate import calibrate_replay
-from .flight import Flight, load_flight
-from .run import ReplayResult, replay_flight
+from .flight import LoggedFlight, load_flight
+from .run import replay_flight
 from .structure import what_logs_show
-from .unit import ReplayUnit
 
 FAILURES = ("none", "engine", "aileron", "elevator", "rudder")
 CALIBRATE_ON = ("no-failure", "pre-failure")
@@ -135,14 +136,14 @@ def wilson(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
     return (max(0.0, c - h), min(1.0, c + h))
 
 
-def fault_free_window(result: ReplayResult) -> tuple[float, float]:
+def fault_free_window(result: RunResult) -> tuple[float, float]:
     """(from, to) [s]: where an alarm is false (after settling and tare, before the onset)."""
-    live = result.unit.policy.live_from
+    live = result.policy.live_from
     end = result.flight.onset if result.flight.onset is not None else float(result.flight.time[-1])
     return live, max(live, end)
 
 
-def row(ds: DatasetFlight, result: ReplayResult, structure: dict[str, Any]) -> dict[str, Any]:
+def row(ds: DatasetFlight, result: RunResult, structure: dict[str, Any]) -> dict[str, Any]:
     """The evaluation row of one flight."""
     det = result.detection
     assert det is not None and result.isolation is not None
@@ -154,7 +155,7 @@ def row(ds: DatasetFlight, result: ReplayResult, structure: dict[str, Any]) -> d
     # a detection is an alarm at or after the onset by a residual structurally sensitive to the
     # failure's equations; other alarms after the onset are reported, not counted
     eqs = set(verdict.get("equations", ()))
-    sens = result.unit.sensitivity
+    sens = result.fdi.sensitivity
     after = [
         (d.first_alarm_after_onset, d.name)
         for d in det.residuals
@@ -200,7 +201,7 @@ def row(ds: DatasetFlight, result: ReplayResult, structure: dict[str, Any]) -> d
         ),
         "structural": verdict.get("verdict", "fault-free") if ds.failure != "none" else "fault-free",
         "channels": {"logged": len(result.flight.logged), "not_logged": list(result.flight.missing)},
-        "failed_channels": {v: result.flight.validity[v].to_dict() for v in result.flight.failed},
+        "failed_channels": {c: result.flight.validity[c].to_dict() for c in result.flight.failed},
         "residuals": {"active": len(result.active), "excluded": len(result.excluded)},
     }
 
@@ -239,13 +240,13 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 
 def evaluate_dataset(
-    unit: ReplayUnit,
+    unit: FdiUnit,
     folder: Path,
     *,
     calibrate_on: tuple[str, ...] = CALIBRATE_ON,
     results: Path,
     progress: Progress | None = None,
-    keep: Callable[[DatasetFlight, ReplayResult], None] | None = None,
+    keep: Callable[[DatasetFlight, RunResult], None] | None = None,
 ) -> dict[str, Any]:
     """Leave-one-flight-out evaluation of every flight in ``folder`` (module docstring).
 
@@ -259,7 +260,7 @@ def evaluate_dataset(
     t0 = _time.perf_counter()
     ds = discover(folder)
     knowns = tuple(unit.model.knowns)
-    flights: dict[str, Flight] = {}
+    flights: dict[str, LoggedFlight] = {}
     for d in ds:
         flights[d.name] = load_flight(list(d.files), unit.declared, unit.units, knowns, name=d.name)
         if progress:
@@ -278,12 +279,12 @@ def evaluate_dataset(
         ]
         runnable = [n for n, why in unit.evaluable(flights[d.name]).items() if not why]
         cal = calibrate_replay(unit, cal_flights, results=results, only=runnable)
-        result = replay_flight(unit, flights[d.name], cal)
         have = frozenset(flights[d.name].logged)
         if have not in structures:
             structures[have] = what_logs_show(unit.model, unit.declared, have)
+        result = replay_flight(unit, flights[d.name], cal, label=d.failure, structure=structures[have])
         r = row(d, result, structures[have])
-        r["calibration"] = {"key": cal.key, "logs": len(cal.flights), "seconds": cal.seconds}
+        r["calibration"] = {"key": cal.key, "logs": len(cal.flights), "seconds": cal.monitored_s}
         rows.append(r)
         if keep is not None:
             keep(d, result)

@@ -22,66 +22,41 @@ import numpy as np
 from fdi.errors import did_you_mean
 from testbed.config.binding import LogFormat, LogMap, LogSignal, LogTime, ModelBinding
 from testbed.errors import ScenarioError
-from testbed.signals.readers import RawLog, Stream, header, read_log
+from testbed.signals.flight import Flight
+from testbed.signals.readers import header, read_log
 from testbed.signals.resample import Resampled, resample, uniform_grid
+from testbed.signals.streams import RawLog, Stream
 from testbed.signals.units import conversion, rate_of
 from testbed.signals.validity import ChannelValidity, check_channel
 
 SUFFIX_READERS = {".csv": ("csv", "alfa"), ".parquet": ("parquet",), ".pq": ("parquet",), ".ulg": ("ulog",)}
 
 
-@dataclass
-class Flight:
-    """A flight's known signals on one grid (see the module docstring)."""
+@dataclass(kw_only=True)
+class LoggedFlight(Flight):
+    """A recorded flight on one grid (module docstring): the signals layer's
+    :class:`~testbed.signals.flight.Flight` plus its files, each channel's holds and gaps and
+    the label of its ground truth."""
 
-    name: str
-    files: tuple[tuple[Path, str], ...]  #: (file, log format)
-    time: np.ndarray
-    signals: dict[str, np.ndarray]  #: known variable -> values used (NaN: gap or invalid)
-    channels: dict[str, Resampled]  #: known variable -> its resampled channel (before validity)
-    sources: dict[str, tuple[str, str]]  #: known variable -> (file name, column)
-    validity: dict[str, ChannelValidity]
-    missing: tuple[str, ...]  #: known variables of the model that no file logs
-    onset: float | None = None  #: first non-zero sample of the fault ground truth [s]
-    fault_code: float | None = None  #: its value
-    notes: list[str] = field(default_factory=list)
+    files: tuple[tuple[Path, str], ...] = ()  #: (file, log format)
+    resampled: dict[str, Resampled] = field(default_factory=dict)  #: variable -> channel before validity
+    fault_code: float | None = None  #: the ground truth's value at the onset
 
-    @property
-    def logged(self) -> tuple[str, ...]:
-        return tuple(self.signals)
+    def table(self, units: dict[str, str]) -> tuple[dict[str, np.ndarray], dict[str, tuple[str, str]]]:
+        """The flight's own columns for ``timeseries.parquet`` and their (unit, description)."""
+        from testbed.tables import NO_UNIT
 
-    @property
-    def failed(self) -> tuple[str, ...]:
-        """Variables whose channel the validity monitor reports as failed."""
-        return tuple(v for v, c in self.validity.items() if c.failed)
-
-    @property
-    def duration(self) -> float:
-        return float(self.time[-1] - self.time[0]) if len(self.time) > 1 else 0.0
-
-    def inputs(self, names: tuple[str, ...]) -> dict[str, np.ndarray]:
-        """The bank's inputs: logged variables, NaN for the ones not logged."""
-        nan = np.full(len(self.time), np.nan)
-        return {v: self.signals.get(v, nan) for v in names}
-
-    def segment(self, until: float | None) -> Flight:
-        """The flight up to ``until`` [s] (excluded); the whole flight for None."""
-        if until is None:
-            return self
-        k = int(np.searchsorted(self.time, until, side="left"))
-        return Flight(
-            self.name,
-            self.files,
-            self.time[:k],
-            {v: x[:k] for v, x in self.signals.items()},
-            {v: Resampled(c.values[:k], c.age[:k], c.fresh[:k], c.gap[:k]) for v, c in self.channels.items()},
-            self.sources,
-            self.validity,
-            self.missing,
-            None,
-            None,
-            list(self.notes),
-        )
+        cols: dict[str, np.ndarray] = {v: np.asarray(x) for v, x in self.signals.items()}
+        fields = {v: (units.get(v) or "?", f"logged {v}, resampled onto the replay grid") for v in self.signals}
+        for v, ch in self.resampled.items():
+            cols[f"hold_{v}"] = np.asarray(ch.hold).astype(bool)
+            cols[f"gap_{v}"] = np.asarray(ch.gap).astype(bool)
+            fields[f"hold_{v}"] = (NO_UNIT, f"{v} held from an older sample")
+            fields[f"gap_{v}"] = (NO_UNIT, f"{v} missing (a gap in the log)")
+        if self.onset is not None:
+            cols["fault_active"] = self.time >= self.onset
+            fields["fault_active"] = (NO_UNIT, "the log's ground truth: on from the fault onset")
+        return cols, fields
 
 
 def default_log_map(binding: ModelBinding) -> LogMap:
@@ -186,7 +161,7 @@ def load_flight(
     *,
     formats: list[str | None] | None = None,
     name: str | None = None,
-) -> Flight:
+) -> LoggedFlight:
     """Read, map, resample and check the files of one flight (module docstring).
 
     Raises
@@ -254,16 +229,25 @@ def load_flight(
                 onset = float(f.time[nz[0]] + offset)
                 code = float(f.values[nz[0]])
     missing = tuple(v for v in knowns if v not in signals)
-    return Flight(
-        name or Path(paths[0]).stem,
-        tuple((r.path, r.format) for r in raws),
-        np.asarray(grid, dtype=float),
-        signals,
-        channels,
-        sources,
-        validity,
-        missing,
-        onset,
-        code,
-        notes,
+    # a failed sensor is unusable for the whole flight: the residuals that read it are left out
+    # (a monitor that marks it from its first sample on would otherwise leave an integrated
+    # state holding its last value); validity is reported per channel (sensor) of the binding
+    by_channel = {binding.channel_of(v): val for v, val in validity.items()}
+    unusable = {
+        v: "failed: " + ", ".join(sorted(val.reasons)) for v, val in validity.items() if val.failed
+    }
+    return LoggedFlight(
+        name=name or Path(paths[0]).stem,
+        time=np.asarray(grid, dtype=float),
+        signals=signals,
+        onset=onset,
+        validity=by_channel,
+        feeds={binding.channel_of(v): (v,) for v in validity},
+        missing=missing,
+        unusable=unusable,
+        sources=sources,
+        notes=tuple(notes),
+        files=tuple((r.path, r.format) for r in raws),
+        resampled=channels,
+        fault_code=code,
     )

@@ -30,12 +30,16 @@ from fdi.resgen.bankspec import load_bank_spec, structure_hash, write_bank_spec
 #: Sources whose change invalidates every calibration: (installed package, glob inside it).
 CODE_GLOBS = (
     ("testbed", "truth/**/*.py"),
-    ("testbed", "run/calibration.py"),
-    ("testbed", "run/detection.py"),
-    ("testbed", "run/bank.py"),
-    ("testbed", "run/sensitivity.py"),
-    ("testbed", "run/estimation.py"),
+    ("testbed", "signals/*.py"),
+    ("testbed", "run/unit.py"),
+    ("testbed", "run/flights.py"),
+    ("testbed", "run/calibrate/*.py"),
+    ("testbed", "run/detect/*.py"),
+    ("testbed", "run/isolate/estimation.py"),
+    ("testbed", "replay/flight.py"),
     ("fdi", "fault_estimation.py"),
+    ("fdi", "identify.py"),
+    ("fdi", "noise.py"),
     ("fdi", "numeric/**/*.py"),
     ("testbed.data.aircraft", "**/*.xml"),
     ("testbed.data.aircraft", "**/*.yaml"),
@@ -194,10 +198,33 @@ def all_generators(
     return load_bank_spec(path, model)
 
 
+#: Characters a name keeps when it becomes a file or folder name (everything else: ``_``).
+_SAFE = frozenset("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-+")
+
+
+def safe_name(name: str, *, limit: int = 120) -> str:
+    """``name`` as one safe path component: no separator, no ``..``, no leading dot, no
+    control or shell characters, at most ``limit`` characters (a log's stem, a scenario's or
+    flight's name that becomes a folder under ``--out``).
+
+    Examples
+    --------
+    >>> safe_name("../../etc/passwd"), safe_name("flight 1: ok"), safe_name(".hidden")
+    ('etc_passwd', 'flight_1__ok', 'hidden')
+    """
+    out = "".join(c if c in _SAFE else "_" for c in str(name))
+    while ".." in out:
+        out = out.replace("..", "_")
+    return out.strip("._-")[:limit] or "unnamed"
+
+
 def point_latest(parent: Path, final: Path) -> None:
     """Point ``parent/latest`` at the result folder ``final`` (a sibling), atomically; a
-    filesystem without symbolic links keeps no ``latest``."""
+    filesystem without symbolic links keeps no ``latest``. A ``latest`` that is not our own
+    link (a user's file or folder) is left alone."""
     latest = parent / "latest"
+    if (latest.exists() and not latest.is_symlink()) or (latest.is_symlink() and "/" in os.readlink(latest)):
+        return
     try:
         link = parent / f".latest.{os.getpid()}"
         link.unlink(missing_ok=True)

@@ -61,6 +61,19 @@ class SimulatedFlight(Flight):
     def diverged(self) -> bool:
         return self.log.diverged
 
+    @property
+    def failure(self) -> str | None:
+        return f"flight {self.log.divergence}" if self.log.diverged else None
+
+    def table(self, units: Mapping[str, str]) -> tuple[dict[str, np.ndarray], dict[str, tuple[str, str]]]:
+        """The log's sensors, inputs and fault ground truth, with their units (the log's own)."""
+        cols: dict[str, np.ndarray] = {}
+        for group in (self.log.sensors, self.log.inputs):
+            for name, arr in group.items():
+                cols[name] = np.asarray(arr)
+        cols.update(self.log.fault_columns())
+        return cols, dict(self.log.fields())
+
 
 def monitored_channels(unit: FdiUnit) -> tuple[str, ...]:
     """The sensor channels feeding the unit: bound to a bank input and declared a sensor."""
@@ -168,7 +181,9 @@ def from_channels(
 def fly_flight(scenario: Scenario, unit: FdiUnit, seed: int) -> SimulatedFlight:
     """Fly ``scenario`` with ``seed`` and bind the log to ``unit`` (:func:`simulated`)."""
     log = fly(scenario, seed)
-    return simulated(log, unit, name=scenario.name, onset=scenario.onset if scenario.faults else None)
+    flight = simulated(log, unit, name=scenario.name, onset=scenario.onset)
+    flight.seed = int(seed)
+    return flight
 
 
 __all__ = ["SimulatedFlight", "fly", "fly_flight", "from_channels", "monitor", "simulated"]

@@ -1,154 +1,147 @@
-"""One scenario run, end to end: calibrate, fly, evaluate, detect, isolate, score.
+"""The conductor: calibrate a unit, score a flight, run a scenario.
 
-    scenario --scenario_unit--> model, binding, bank (perturbed parameters)
-             --calibrate (cached)--> thresholds + numerical fault sensitivity
-             --fly--> FlightLog --validity--> checked log --bank--> residuals --detect--> alarms
-             --isolate--> candidates --score--> RunResult (summary, time series, plot)
+    FdiUnit + fault-free Flights --calibrate_unit--> Calibration
+        (identification, thresholds, numerical fault sensitivity, the estimation block)
+    FdiUnit + Calibration + Flight --score_flight--> RunResult
+        (validity alarms, residuals, detection, isolation with the direction check, estimation)
+    Scenario --run_scenario--> the unit, its (cached) calibration, the flight, scored
 
-Seeds: the root seed (the scenario's, or ``seed=``) spawns, with ``SeedSequence``, the FDI
-parameter errors, the run's flight and one seed per calibration flight.
+A flight is a time base plus known signals by name (:class:`testbed.signals.flight.Flight`),
+whoever produced it: a single run, a campaign worker and a replay of a recorded log all go
+through :func:`calibrate_unit` and :func:`score_flight`.
+
+Seeds: a scenario's root seed (or ``seed=``) spawns, with ``SeedSequence``, the FDI parameter
+errors, the run's flight and one seed per calibration flight.
 """
 
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import replace
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
 from fdi.model import StructuralModel
-from testbed.config import Scenario
+from testbed.config import Scenario, ThresholdPolicy
 from testbed.config.binding import binding_digest
 from testbed.errors import SimulationError
-from testbed.truth import FlightLog
+from testbed.signals.flight import Flight
 
 from .cache import Unusable, cache_dir, code_version, note, read_checked_json, write_checked_json
-from .calibrate.calibration import Calibration, calibrate, read_calibration
-from .calibrate.identification import identify_unit, scenario_spec
-from .calibrate.sensitivity import direction_consistent, emulate, first_responders, one_way, prebuild
+from .calibrate.calibration import (
+    Calibration,
+    CalibrationFlight,
+    EstimationCalibration,
+    calibrate_from,
+    read_calibration,
+    record_flight,
+)
+from .calibrate.identification import IdentifySpec, identify_unit, scenario_spec
+from .calibrate.sensitivity import direction_consistent, emulate, first_responders, one_way
 from .detect.bands import RunDetection, detect
 from .detect.sequential import detect_sequential, flight_frames
-from .detect.validity import FlightValidity, validity_alarms
-from .flights import SimulatedFlight, fly_flight
-from .isolate.estimation import EstimatedIsolation, estimate_isolation, estimation_for_unit, fault_models
-from .isolate.isolation import (
-    Hypothesis,
-    Isolation,
-    hypotheses,
-    isolate,
-    isolation_verdict,
-    validity_isolation,
-)
+from .detect.validity import validity_alarms
+from .flights import fly_flight
+from .isolate.estimation import estimate_isolation, estimation_for_unit, fault_models
+from .isolate.isolation import hypotheses, isolate, validity_isolation
+from .results import RunResult
 from .unit import FdiUnit, scenario_unit, seed_streams
 
 Progress = Callable[[str], None]
+#: The estimation block of a calibration, from the unit, its first fault-free flight and the
+#: calibration so far (a scenario also flies reference faults in the truth model).
+EstimationStep = Callable[[FdiUnit, Flight, Calibration], EstimationCalibration]
 
 
-@dataclass
-class RunResult:
-    """Everything a run produced (see :mod:`testbed.run.results` for the files)."""
+# --------------------------------------------------------------------------- calibration
 
-    scenario: Scenario
-    seeds: dict[str, Any]
-    fdi: FdiUnit
-    calibration: Calibration | None
-    log: FlightLog | None
-    flight: SimulatedFlight | None = None  #: the flight as the FDI unit saw it
-    residuals: dict[str, np.ndarray] = field(default_factory=dict)
-    flags: dict[str, np.ndarray] = field(default_factory=dict)
-    ratios: dict[str, np.ndarray] = field(default_factory=dict)
-    alarms: dict[str, np.ndarray] = field(default_factory=dict)
-    detection: RunDetection | None = None
-    isolation: Isolation | None = None
-    estimation: EstimatedIsolation | None = None  #: the fault estimates behind the isolation
-    validity: FlightValidity | None = None  #: the data-validity monitor's findings
-    hypotheses: tuple[Hypothesis, ...] = ()
-    failure: str | None = None  #: why the run could not be scored (divergence)
-    timings: dict[str, float] = field(default_factory=dict)
-    warnings: list[str] = field(default_factory=list)  #: what the scoring could not vouch for
 
-    @property
-    def diverged(self) -> bool:
-        return self.failure is not None
+def calibrate_unit(
+    unit: FdiUnit,
+    flights: Iterable[Flight],
+    policy: ThresholdPolicy,
+    *,
+    key: str,
+    identify: IdentifySpec | None = None,
+    fit: Sequence[Flight] = (),
+    estimation: EstimationStep | None = None,
+    only: Sequence[str] | None = None,
+    min_flights: int = 1,
+    count: int | None = None,
+    progress: Progress | None = None,
+) -> tuple[Calibration, FdiUnit]:
+    """Calibrate ``unit`` on fault-free flights: the one orchestrator of single runs and
+    replays (a campaign runs the same steps as tasks on its workers).
 
-    def injected(self) -> list[dict[str, Any]]:
-        out = []
-        names = {h.name for h in self.hypotheses}
-        declared = self.fdi.declared
-        for i, f in enumerate(self.scenario.faults):
-            comp = declared.fault_component(f)
-            eqs = declared.fault_equations(f)
-            hyp = comp if comp in names else (f"sensor:{f.target}" if f"sensor:{f.target}" in names else None)
-            if hyp is None:  # a whole-sensor target: one hypothesis per channel
-                hyp_list = [h.name for h in self.hypotheses if set(h.equations) & set(eqs)]
-            else:
-                hyp_list = [hyp]
-            out.append(
-                {
-                    "id": f"f{i}",
-                    "kind": f.kind,
-                    "target": f.target,
-                    "onset": f.start,
-                    "magnitude": f.magnitude,
-                    "profile": f.profile.shape,
-                    "end": f.end,
-                    "equations": list(eqs),
-                    "component": comp,
-                    "hypotheses": hyp_list,
-                }
+    1. with ``identify``, the unit's parameters are identified on the ``fit`` flights
+       (:func:`~testbed.run.calibrate.identification.identify_unit`);
+    2. each of ``flights`` (any producer; iterated once, so they may be flown on demand) is
+       recorded and the thresholds set (:func:`~testbed.run.calibrate.calibration.calibrate_from`;
+       ``only`` and ``min_flights`` as there);
+    3. the numerical fault sensitivity is emulated on the first completed flight
+       (:func:`~testbed.run.calibrate.sensitivity.emulate`);
+    4. ``estimation`` makes the estimation block from that flight.
+
+    Returns the calibration and the unit it belongs to (with its identified parameters).
+
+    Raises
+    ------
+    SimulationError
+        Fewer than half of the flights completed, or nothing could be calibrated.
+    AnalysisError
+        The identification had nothing to fit.
+    """
+    ident = None
+    if identify is not None:
+        if progress:
+            progress(f"identification: {len(fit)} fault-free flights")
+        unit, ident = identify_unit(unit, fit, identify, policy, progress=progress)
+        if progress:
+            progress(
+                f"identification: {len(ident.informed)} of {len(ident.estimates)} parameters informed, "
+                f"{ident.evaluations} bank evaluations"
             )
-        return out
-
-    def verdict(self) -> dict[str, Any]:
-        """Did the run do what the scenario expects (detect and isolate, or stay silent)?"""
-        if self.failure is not None or self.detection is None:
-            return {"expected": "a scored run", "pass": False, "reason": self.failure or "not scored"}
-        det = self.detection
-        if not self.scenario.faults:
-            return {
-                "expected": "no alarm (fault-free)",
-                "pass": det.false_alarms == 0,
-                "reason": "" if det.false_alarms == 0 else f"{det.false_alarms} false alarm(s)",
-            }
-        assert self.isolation is not None
-        inj = [h for f in self.injected() for h in f["hypotheses"]]
-        iso = isolation_verdict(self.isolation, inj, self.hypotheses, self.fdi.sensitivity)
-        reasons = []
-        if not det.detected:
-            reasons.append("not detected")
-        if det.false_alarms:
-            reasons.append(f"{det.false_alarms} false alarm(s) before the onset")
-        if not iso["correct"]:
-            reasons.append(
-                "isolation missed the injected fault"
-                if not iso["injected_is_candidate"]
-                else f"isolation also blames {iso['other_components']}"
+            for remark in ident.notes:
+                progress(f"identification: warning: {remark}")
+    t0 = time.perf_counter()
+    records: list[CalibrationFlight] = []
+    first: Flight | None = None
+    t1 = t0
+    for i, flight in enumerate(flights):
+        seed = flight.seed if flight.seed is not None else i
+        if flight.failure is not None:
+            records.append(CalibrationFlight(i, int(seed), None, None, flight.failure, name=flight.name))
+            what = flight.failure
+        else:
+            records.append(record_flight(unit, flight, policy, index=i, seed=seed))
+            first = first or flight
+            what = f"{flight.duration:.0f} s flown and evaluated"
+        if progress:
+            n = f"/{count}" if count is not None else ""
+            tag = f" (seed {flight.seed})" if flight.seed is not None else f" ({flight.name})"
+            progress(f"calibration flight {i + 1}{n}{tag}: {what} in {time.perf_counter() - t1:.2f} s")
+        t1 = time.perf_counter()
+    cal = calibrate_from(records, policy, key=key, unit=unit, only=only, min_flights=min_flights)
+    cal = replace(cal, seconds=round(time.perf_counter() - t0, 3))
+    assert first is not None
+    if progress and cal.sequential is not None:
+        for w in cal.sequential.warnings:
+            progress(f"calibration: warning: {w}")
+    sens = emulate(unit, first, cal, policy, progress=progress)
+    params = dict(unit.parameters) if ident is not None else {}
+    cal = replace(cal, sensitivity=sens, parameters=params, identification=ident)
+    if estimation is not None:
+        est = estimation(unit, first, cal)
+        if progress:
+            flown = est.reference_flights
+            progress(
+                f"fault estimation: margin level {est.level:.1f} from {len(est.trials)} trials"
+                + (f" (reference faults flown in the truth model: {', '.join(flown)})" if flown else "")
             )
-        return {
-            "expected": "detected, no false alarm, isolated to the injected component",
-            "pass": not reasons,
-            "reason": "; ".join(reasons),
-            "isolation": iso,
-        }
-
-
-def observed_signs(
-    time: np.ndarray, residuals: dict[str, np.ndarray], cal: Calibration, det: RunDetection
-) -> dict[str, float]:
-    """Sign of each triggered residual's deviation from its calibrated mean over the second
-    after its first alarm."""
-    out = {}
-    for d in det.residuals:
-        if d.first_alarm is None:
-            continue
-        w = (time >= d.first_alarm) & (time < d.first_alarm + 1.0)
-        x = residuals[d.name][w] - cal.residuals[d.name].mean
-        x = x[np.isfinite(x)]
-        out[d.name] = float(np.sign(np.median(x))) if len(x) else 0.0
-    return out
+        cal = replace(cal, estimation=est)
+    return cal, unit
 
 
 def with_eta(progress: Progress | None, flights: int) -> Progress | None:
@@ -200,17 +193,13 @@ def cached_calibration(path: Path, key: str, names: tuple[str, ...]) -> Calibrat
     return cal
 
 
-def calibration_for(
-    scenario: Scenario, fdi: FdiUnit, seeds: tuple[int, ...], results: Path, progress: Progress | None
+def cached(
+    path: Path, key: str, names: tuple[str, ...], make: Callable[[], Calibration], progress: Progress | None
 ) -> Calibration:
-    """The scenario's calibration: from the cache when a usable entry exists, else flown
-    (and stored). A damaged entry is rebuilt, with a note on stderr."""
-    key = scenario.calibration_key(
-        fdi.model_hash, fdi.bank_hash(), binding_digest(scenario.model), code_version()
-    )
-    path = calibration_file(results, key)
+    """The calibration stored at ``path``, or ``make()`` stored there (a damaged entry is
+    rebuilt, with a note on stderr)."""
     try:
-        cal = cached_calibration(path, key, fdi.names)
+        cal = cached_calibration(path, key, names)
     except Unusable as why:  # rebuilt below, replacing the entry
         cal = None
         note(f"calibration cache entry {path} {why}; calibrating again")
@@ -218,46 +207,54 @@ def calibration_for(
         if progress:
             progress(f"calibration: cached ({len(cal.seeds)} flights, {path})")
         return cal
-    if progress:
-        progress(f"calibration: {len(seeds)} fault-free flights (key {key})")
-    ident = scenario.fdi.identify
-    report = None
-    if ident is not None:
-        fit_seeds, seeds = seeds[: ident.fit_flights], seeds[ident.fit_flights :]
-        fit = [fly_flight(scenario.fault_free(), fdi, s) for s in fit_seeds]
-        bad = [f.log.divergence for f in fit if f.diverged]
-        if bad:
-            raise SimulationError(f"an identification flight diverged: {bad[0]}")
-        if progress:
-            progress(f"identification: {len(fit)} fault-free flights")
-        spec = scenario_spec(fdi, scenario, ident)
-        fdi, out = identify_unit(fdi, fit, spec, scenario.fdi.thresholds, progress=progress)
-        report = out
-        if progress:
-            progress(
-                f"identification: {len(out.informed)} of {len(out.estimates)} parameters informed, "
-                f"{out.evaluations} bank evaluations"
-            )
-            for remark in out.notes:
-                progress(f"identification: warning: {remark}")
-    banks = prebuild(fdi)
-    cal, first = calibrate(scenario, fdi, seeds, key=key, progress=with_eta(progress, len(seeds)))
-    if progress and cal.sequential is not None:
-        for w in cal.sequential.warnings:
-            progress(f"calibration: warning: {w}")
-    sens = emulate(fdi, first, cal, scenario.fdi.thresholds, banks=banks, progress=progress)
-    params = dict(fdi.parameters) if ident is not None else {}
-    cal = replace(cal, sensitivity=sens, parameters=params, identification=report)
-    est = estimation_for_unit(scenario, fdi, first, cal, cal.seeds[0])
-    if progress:
-        flown = est.reference_flights
-        progress(
-            f"fault estimation: margin level {est.level:.1f} from {len(est.trials)} trials"
-            + (f" (reference faults flown in the truth model: {', '.join(flown)})" if flown else "")
-        )
-    cal = replace(cal, estimation=est)
+    cal = make()
     write_checked_json(path, {"key": key, "calibration": cal.to_json()})
     return cal
+
+
+def calibration_for(
+    scenario: Scenario, fdi: FdiUnit, seeds: tuple[int, ...], results: Path, progress: Progress | None
+) -> Calibration:
+    """The scenario's calibration: from the cache when a usable entry exists, else flown
+    (and stored): the first ``fdi.identify.fit_flights`` seeds identify the unit, the others
+    set its thresholds."""
+    key = scenario.calibration_key(
+        fdi.model_hash, fdi.bank_hash(), binding_digest(scenario.model), code_version()
+    )
+
+    def make() -> Calibration:
+        if progress:
+            progress(f"calibration: {len(seeds)} fault-free flights (key {key})")
+        ident = scenario.fdi.identify
+        fit: list[Flight] = []
+        rest = seeds
+        if ident is not None:
+            fit_seeds, rest = seeds[: ident.fit_flights], seeds[ident.fit_flights :]
+            fit = [fly_flight(scenario.fault_free(), fdi, s) for s in fit_seeds]
+            bad = [f.failure for f in fit if f.failure]
+            if bad:
+                raise SimulationError(f"an identification flight diverged: {bad[0]}")
+        spec = scenario_spec(fdi, scenario, ident) if ident is not None else None
+        flights = (fly_flight(scenario.fault_free(), fdi, s) for s in rest)
+
+        def estimation(unit: FdiUnit, first: Flight, cal: Calibration) -> EstimationCalibration:
+            assert first.seed is not None
+            return estimation_for_unit(scenario, unit, first, cal, first.seed)
+
+        cal, _ = calibrate_unit(
+            fdi,
+            flights,
+            scenario.fdi.thresholds,
+            key=key,
+            identify=spec,
+            fit=fit,
+            estimation=estimation,
+            count=len(rest),
+            progress=with_eta(progress, len(rest)),
+        )
+        return cal
+
+    return cached(calibration_file(results, key), key, fdi.names, make, progress)
 
 
 def unit_of(fdi: FdiUnit, cal: Calibration) -> FdiUnit:
@@ -265,9 +262,28 @@ def unit_of(fdi: FdiUnit, cal: Calibration) -> FdiUnit:
     return fdi.with_parameters(cal.parameters)
 
 
-def evaluate_and_detect(result: RunResult, fdi: FdiUnit, cal: Calibration, scenario: Scenario, flight: Any) -> None:
-    """Residuals of ``flight`` (wrapped and tared), their flags and the detection, into ``result``."""
-    policy = scenario.fdi.thresholds
+# --------------------------------------------------------------------------- scoring
+
+
+def observed_signs(
+    time: np.ndarray, residuals: dict[str, np.ndarray], cal: Calibration, det: RunDetection
+) -> dict[str, float]:
+    """Sign of each triggered residual's deviation from its calibrated mean over the second
+    after its first alarm."""
+    out = {}
+    for d in det.residuals:
+        if d.first_alarm is None:
+            continue
+        w = (time >= d.first_alarm) & (time < d.first_alarm + 1.0)
+        x = residuals[d.name][w] - cal.residuals[d.name].mean
+        x = x[np.isfinite(x)]
+        out[d.name] = float(np.sign(np.median(x))) if len(x) else 0.0
+    return out
+
+
+def _detect_bands(result: RunResult, flight: Flight, cal: Calibration) -> None:
+    """Residuals of ``flight`` (wrapped, tared, low-passed), their flags and the detection."""
+    policy, fdi = result.policy, result.fdi
     res = fdi.evaluate(flight)
     result.residuals = fdi.conditioned(res, flight.time, policy)
     result.flags = {n: np.asarray(v) for n, v in res.flags.items()}
@@ -277,55 +293,59 @@ def evaluate_and_detect(result: RunResult, fdi: FdiUnit, cal: Calibration, scena
         cal.table(),
         policy.filter,
         settling=policy.live_from,
-        onset=scenario.onset,
+        onset=flight.onset,
         flags=result.flags,
     )
 
 
-def score_flight(result: RunResult, cal: Calibration) -> None:
-    """Residuals, detection and isolation of ``result.log`` against ``cal``: the one scoring
-    path of single runs and campaign runs.
+def _detect_sequential(result: RunResult, flight: Flight, cal: Calibration) -> None:
+    """The unit's bias filter and CUSUM tests over ``flight``."""
+    policy, fdi = result.policy, result.fdi
+    sc = cal.sequential
+    assert policy.sequential is not None and sc is not None
+    fr = flight_frames(fdi, flight, policy.sequential)
+    run = detect_sequential(fr, flight.time, sc, fdi, policy, onset=flight.onset)
+    long = sc.length_warning(flight.duration)
+    if long:
+        result.warnings.append(long)
+    result.detection, result.residuals, result.ratios, result.alarms = (
+        run.detection,
+        run.residuals,
+        run.ratios,
+        run.alarms,
+    )
+    result.flags = {}
 
-    Data validity (:mod:`testbed.run.detect.validity`) checks every sensor channel first; its alarms
-    count as detections (or false alarms), the samples it marks are left out of the residuals,
-    and an alarm isolates to its sensor (rule ``validity``, over the isolation below).
+
+def score_flight(result: RunResult) -> None:
+    """Validity alarms, residuals, detection and isolation of ``result.flight`` against
+    ``result.calibration``: the one scoring path of single runs, campaign runs and replays.
+
+    A residual that cannot run on the flight (it reads a signal the flight does not log, or
+    one its producer judged unusable) or that calibration left out takes no part. The
+    data-validity marks the flight's producer left count as detections (or false alarms); the
+    samples they mark are NaN already, and an alarm isolates to its sensor (rule
+    ``validity``, over the isolation below).
 
     Isolation: the structural rules with the numerical fault sensitivity of the calibration
     (the first responders of each hypothesis and the direction in which they moved), then
     fault estimation over the structurally consistent hypotheses after the first alarm
     (:mod:`testbed.run.isolate.estimation`), which names one when the data support one.
     """
-    fdi, scenario = result.fdi, result.scenario
-    if result.flight is None:
-        assert result.log is not None
-        from .flights import simulated
-
-        result.flight = simulated(result.log, fdi, name=scenario.name, onset=scenario.onset)
-    log = result.flight
-    # data validity first: the producer left NaN where its checks marked; its alarms count
-    result.validity = validity_alarms(log, onset=scenario.onset)
-    policy = scenario.fdi.thresholds
-    if policy.sequential is not None:
-        sc = cal.sequential
-        assert sc is not None
-        fr = flight_frames(fdi, log, policy.sequential)
-        run = detect_sequential(fr, log.time, sc, fdi, policy, onset=scenario.onset)
-        long = sc.length_warning(float(log.time[-1] - log.time[0]) if len(log.time) else 0.0)
-        if long:
-            result.warnings.append(long)
-        result.detection, result.residuals, result.ratios, result.alarms = (
-            run.detection,
-            run.residuals,
-            run.ratios,
-            run.alarms,
-        )
-        result.flags = {}
+    fdi, flight, cal = result.fdi, result.flight, result.calibration
+    assert flight is not None and cal is not None
+    why = fdi.evaluable(flight)
+    result.excluded = {n: w for n, w in why.items() if w}
+    result.excluded.update({n: c for n, c in cal.excluded.items() if n not in result.excluded})
+    result.validity = validity_alarms(flight, onset=flight.onset)
+    if result.policy.sequential is not None:
+        _detect_sequential(result, flight, cal)
     else:
-        evaluate_and_detect(result, fdi, cal, scenario, log)
+        _detect_bands(result, flight, cal)
     assert result.detection is not None
     det = result.detection = result.detection.with_validity(result.validity.alarms)
     first = first_responders(cal.sensitivity)
-    observed = observed_signs(log.time, result.residuals, cal, det)
+    observed = observed_signs(flight.time, result.residuals, cal, det)
     ways = one_way(fdi)
     first_alarms = {d.name: d.first_alarm for d in det.residuals}
     structural = isolate(
@@ -335,7 +355,7 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
         first,
         lambda h: direction_consistent(h, cal.sensitivity, observed, ways),
     )
-    result.estimation = estimate_isolation(fdi, log, cal, first_alarms, result.hypotheses, structural)
+    result.estimation = estimate_isolation(fdi, flight, cal, first_alarms, result.hypotheses, structural)
     result.isolation = result.estimation.isolation
     # a sensor whose own check fired is named by it (the estimates stay in the result)
     by_validity = validity_isolation(result.validity.alarms, result.hypotheses)
@@ -343,6 +363,9 @@ def score_flight(result: RunResult, cal: Calibration) -> None:
         result.isolation = by_validity
     elif result.estimation.note and result.estimation.note != "no alarm":
         result.warnings.append(f"isolation by fault estimation not used: {result.estimation.note}")
+
+
+# --------------------------------------------------------------------------- a scenario
 
 
 def run_scenario(
@@ -375,19 +398,25 @@ def run_scenario(
     cal = calibration_for(scenario, fdi, streams["calibration"], results, progress)
     fdi = unit_of(fdi, cal)
     t2 = time.perf_counter()
-    hyps = hypotheses(fdi.model, fdi.declared)
-    result = RunResult(scenario=scenario, seeds=streams, fdi=fdi, calibration=cal, log=None, hypotheses=hyps)
+    result = RunResult(
+        name=scenario.name,
+        fdi=fdi,
+        calibration=cal,
+        policy=policy,
+        scenario=scenario,
+        seeds=streams,
+        hypotheses=hypotheses(fdi.model, fdi.declared),
+    )
     flight = fly_flight(scenario, fdi, streams["flight"])
-    log = flight.log
-    result.log, result.flight = log, flight
+    result.flight = flight
     t3 = time.perf_counter()
     if progress:
-        progress(f"flight: {log.time[-1]:.1f} s flown in {t3 - t2:.2f} s (seed {streams['flight']})")
-    if log.diverged:
-        result.failure = f"flight {log.divergence}"
+        progress(f"flight: {flight.time[-1]:.1f} s flown in {t3 - t2:.2f} s (seed {streams['flight']})")
+    if flight.failure is not None:
+        result.failure = flight.failure
         result.timings = {"setup": t1 - t0, "calibration": t2 - t1, "flight": t3 - t2, "total": t3 - t0}
         return result
-    score_flight(result, cal)
+    score_flight(result)
     t4 = time.perf_counter()
     result.timings = {
         "setup": t1 - t0,
@@ -403,4 +432,4 @@ def run_scenario(
     return result
 
 
-__all__ = ["RunResult", "run_scenario", "score_flight"]
+__all__ = ["RunResult", "calibrate_unit", "run_scenario", "score_flight"]

@@ -47,12 +47,21 @@ def chosen_residuals(summary: dict[str, Any]) -> list[str]:
 
 def plot_run(result_dir: Path, path: Path | None = None) -> Path:
     """Draw ``residuals.png`` for a result folder; returns the image path."""
+    summary, df = _load(result_dir)
+    out = path or (result_dir / "residuals.png")
+    draw(summary, df, out)
+    return out
+
+
+def draw(summary: dict[str, Any], df: Any, path: Path | None = None) -> Any:
+    """The figure of a result (its ``summary.json`` content and time series); saved to
+    ``path`` and closed when given, returned open otherwise."""
     import matplotlib
 
-    matplotlib.use("Agg")
+    if path is not None:
+        matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    summary, df = _load(result_dir)
     names = chosen_residuals(summary)
     by_id = {r["id"]: r for r in summary["residuals"]}
     t = df.index.to_numpy()
@@ -100,7 +109,8 @@ def plot_run(result_dir: Path, path: Path | None = None) -> Path:
         or "fault-free"
     )
     det = summary.get("detection_time_s")
-    head = f"{summary['scenario']} (seed {summary['seed']}): {faults}"
+    seed = f"seed {summary['seed']}" if summary.get("seed") is not None else summary.get("kind", "replay")
+    head = f"{summary['scenario']} ({seed}): {faults}"
     if det is not None:
         head += f"\ndetected at {det:.2f} s (delay {summary['detection_delay_s']:.2f} s)"
         iso = summary["isolation"]
@@ -108,7 +118,8 @@ def plot_run(result_dir: Path, path: Path | None = None) -> Path:
             head += f"; isolated to {', '.join(iso['hypotheses'][:6])}"
     fig.suptitle(head, fontsize=9)
     fig.tight_layout()
-    out = path or (result_dir / "residuals.png")
-    fig.savefig(out, dpi=110)
+    if path is None:
+        return fig
+    fig.savefig(path, dpi=110)
     plt.close(fig)
-    return out
+    return fig

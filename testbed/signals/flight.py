@@ -42,6 +42,12 @@ class Flight:
     unusable: dict[str, str] = field(default_factory=dict)  #: variable -> why it is not used at all
     sources: dict[str, tuple[str, str]] = field(default_factory=dict)  #: variable -> (source, column)
     notes: tuple[str, ...] = ()
+    seed: int | None = None  #: the seed that flew it (a simulated flight)
+
+    @property
+    def failure(self) -> str | None:
+        """Why the flight cannot be scored (a simulation that diverged); None when it can."""
+        return None
 
     @property
     def logged(self) -> tuple[str, ...]:
@@ -61,6 +67,11 @@ class Flight:
         """The signals ``names`` (NaN throughout for a variable the flight does not provide)."""
         nan = np.full(len(self.time), np.nan)
         return {v: self.signals.get(v, nan) for v in names}
+
+    def table(self, units: Mapping[str, str]) -> tuple[dict[str, np.ndarray], dict[str, tuple[str, str]]]:
+        """The flight's own columns for a time-series table and their (unit, description)."""
+        cols = {v: np.asarray(x) for v, x in self.signals.items()}
+        return cols, {v: (units.get(v) or "?", f"known variable {v}") for v in self.signals}
 
     def unusable_reason(self, variables: Iterable[str]) -> str:
         """Why these variables are unusable, in one phrase."""

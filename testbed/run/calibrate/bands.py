@@ -65,7 +65,10 @@ def drift_ratio(flights: Sequence[np.ndarray], baselines: Sequence[np.ndarray] |
     """Largest |mean of the last 10 % of a flight| over the noise (the median of the flights'
     std in their tare windows; ``baselines``: each flight's tare mask, or one for all)."""
     masks = [baselines] * len(flights) if isinstance(baselines, np.ndarray) else list(baselines)
-    noise = [float(np.nanstd(f[b])) for f, b in zip(flights, masks, strict=True) if b.any()]
+    # a flight on which the residual cannot run (NaN throughout: a channel it reads is not
+    # logged) says nothing about its drift
+    tared = [f[b][np.isfinite(f[b])] for f, b in zip(flights, masks, strict=True)]
+    noise = [float(np.std(x)) for x in tared if len(x)]
     n = float(np.median(noise)) if noise else 0.0
     late = []
     for f in flights:

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import fnmatch
 from collections.abc import Callable, Mapping
-from concurrent.futures import Future, ThreadPoolExecutor
 
 import numpy as np
 
@@ -62,15 +61,6 @@ def one_way(fdi: FdiUnit) -> frozenset[str]:
     )
 
 
-def prebuild(fdi: FdiUnit) -> dict[str, Future]:
-    """Start building the parameter-fault banks in background threads (their C compiler runs
-    while the calibration flights fly)."""
-    pool = ThreadPoolExecutor(max_workers=2, thread_name_prefix="fdi-emulation-bank")
-    futures = {h: pool.submit(fdi.bank_with, changes) for h, changes in parameter_faults(fdi).items()}
-    pool.shutdown(wait=False)
-    return futures
-
-
 def _response(
     healthy: Mapping[str, np.ndarray],
     faulty: Mapping[str, np.ndarray],
@@ -103,15 +93,13 @@ def emulate(
     cal: Calibration,
     policy: ThresholdPolicy,
     *,
-    banks: Mapping[str, Future] | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> dict[str, dict[str, float]]:
     """Hypothesis name -> residual -> response (threshold units) of the emulated fault.
 
     The one fault-sensitivity entry point of single runs and campaigns: each fault starts
     where detection starts (``policy.live_from``), on a fault-free calibration flight of
-    the FDI unit. ``banks`` may hold the parameter-fault banks already being built
-    (:func:`prebuild`).
+    the FDI unit.
     """
     live = flight.time >= policy.live_from
     unit = 2.0 * policy.sequential.drift if policy.sequential is not None else None
@@ -136,9 +124,8 @@ def emulate(
             jam = np.where(live, 2.0 * u - u[k0], u)
             res = fdi.bank.run(flight.time, {**sig, var: jam})
             out[name] = _response(healthy, res.residuals, live, cal, angles, unit)
-    banks = dict(banks or {})
     for h, changes in parameter_faults(fdi).items():
-        bank = banks[h].result() if h in banks else fdi.bank_with(changes)
+        bank = fdi.bank_with(changes)
         out[h] = _response(healthy, bank.run(flight.time, sig).residuals, live, cal, angles, unit)
     if progress:
         progress(f"fault sensitivity: {len(out)} hypotheses emulated on a calibration flight")

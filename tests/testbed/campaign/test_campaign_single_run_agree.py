@@ -67,10 +67,12 @@ def test_campaign_unit_equals_the_single_run_pipeline_on_the_same_flights(tmp_pa
     for row in result.rows:
         draw = campaign.draw(row.group, row.index)
         scenario = campaign.scenario(draw)
-        single = RunResult(scenario=scenario, seeds={}, fdi=fdi, calibration=cal, log=None, hypotheses=hyps)
+        single = RunResult(
+            name=scenario.name, fdi=fdi, calibration=cal, policy=scenario.fdi.thresholds, scenario=scenario,
+            hypotheses=hyps,
+        )  # fmt: skip
         single.flight = fly_flight(scenario, fdi, draw.flight_seed)
-        single.log = single.flight.log
-        score_flight(single, cal)
+        score_flight(single)
         assert single.detection is not None and single.isolation is not None
         assert single.detection.detection_time == row.detection_time_s, row.run_id
         assert single.detection.false_alarms == row.false_alarms, row.run_id

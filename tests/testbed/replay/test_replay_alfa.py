@@ -11,7 +11,7 @@ from scipy.stats import poisson
 from testbed.replay.evaluate import failure_of, poisson_interval, summarise, wilson
 from testbed.replay.flight import load_flight
 from testbed.replay.structure import channel_sets, logged_by_formats, what_logs_show
-from testbed.replay.unit import ReplayUnit, build_unit
+from testbed.run.unit import FdiUnit, build_unit
 
 DATA = Path(__file__).resolve().parents[2] / "data" / "alfa"
 ENGINE = "carbonZ_2018-07-18-15-53-31_1_engine_failure"
@@ -19,16 +19,16 @@ DEAD = "carbonZ_2018-09-11-14-22-07_1_engine_failure"
 
 
 @pytest.fixture(scope="module")
-def unit() -> ReplayUnit:
+def unit() -> FdiUnit:
     return build_unit("carbonz_t28")
 
 
-def _flight(unit: ReplayUnit, name: str, vfr: bool = True):
+def _flight(unit: FdiUnit, name: str, vfr: bool = True):
     files = [DATA / "topics20hz" / f"{name}.csv"] + ([DATA / "vfr_hud" / f"{name}.csv"] if vfr else [])
     return load_flight(files, unit.declared, unit.units, tuple(unit.model.knowns), name=name)
 
 
-def test_both_exports_of_a_flight_are_merged_in_the_models_frame(unit: ReplayUnit) -> None:
+def test_both_exports_of_a_flight_are_merged_in_the_models_frame(unit: FdiUnit) -> None:
     f = _flight(unit, ENGINE)
     assert f.missing == ("e_roll_m", "e_pitch_m") and f.failed == ()  # the attitude-loop errors are not bound
     assert f.sources["eV_m"] == (f"{ENGINE}.csv", "field.aspd_error")
@@ -43,12 +43,12 @@ def test_both_exports_of_a_flight_are_merged_in_the_models_frame(unit: ReplayUni
     assert np.corrcoef(vd[ok], -climb[ok])[0, 1] > 0.8
     assert np.nanmax(np.abs(f.signals["eV_m"])) < 10.0
     # the 2.5 Hz attitude on 20 Hz rows: most rows hold
-    assert 0.8 < f.channels["phi_m"].hold.mean() < 0.95
+    assert 0.8 < f.resampled["phi_m"].hold.mean() < 0.95
     # the vfr_hud file starts 30 ms before the topics file: aligned on absolute time
     assert f.validity["Va_m"].reasons == {}
 
 
-def test_the_dead_airspeed_is_a_failed_sensor_and_its_residuals_leave_the_bank(unit: ReplayUnit) -> None:
+def test_the_dead_airspeed_is_a_failed_sensor_and_its_residuals_leave_the_bank(unit: FdiUnit) -> None:
     f = _flight(unit, DEAD)
     assert f.failed == ("Va_m",)
     assert set(f.validity["Va_m"].reasons) == {"out_of_range", "frozen"}
@@ -57,7 +57,7 @@ def test_the_dead_airspeed_is_a_failed_sensor_and_its_residuals_leave_the_bank(u
     reads = unit.reads
     gone = {n for n, w in why.items() if w}
     assert gone == {n for n, r in reads.items() if "Va_m" in r}
-    assert all("failed: frozen, out_of_range" in why[n] for n in gone)
+    assert all("(failed: frozen, out_of_range)" in why[n] for n in gone)
     # the throttle law can still be checked without the airspeed sensor
     left = [
         n
@@ -67,7 +67,7 @@ def test_the_dead_airspeed_is_a_failed_sensor_and_its_residuals_leave_the_bank(u
     assert left
 
 
-def test_a_topics_only_flight_runs_the_residuals_of_its_channels(unit: ReplayUnit) -> None:
+def test_a_topics_only_flight_runs_the_residuals_of_its_channels(unit: FdiUnit) -> None:
     f = _flight(unit, ENGINE, vfr=False)
     assert set(f.missing) == {
         "Va_m",
@@ -91,7 +91,7 @@ def test_a_topics_only_flight_runs_the_residuals_of_its_channels(unit: ReplayUni
     assert all(np.isfinite(res[n]).any() for n, w in why.items() if not w)
 
 
-def test_what_the_alfa_logs_can_show(unit: ReplayUnit) -> None:
+def test_what_the_alfa_logs_can_show(unit: FdiUnit) -> None:
     b = unit.declared
     topics = what_logs_show(unit.model, b, logged_by_formats(b, ["alfa_topics20hz"]))
     both = what_logs_show(unit.model, b, logged_by_formats(b, ["alfa_topics20hz", "alfa_vfr_hud"]))

@@ -91,12 +91,3 @@ def test_an_unknown_format_and_model(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert code == 2 and "model file not found" in capsys.readouterr().err
 
 
-def test_a_sequential_policy_is_refused_when_the_binding_loads(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
-    binding = tmp_path / "carbonz_t28.binding.yaml"
-    text = BINDING.read_text().replace("    lowpass: 1.0\n", "    sequential: {}\n", 1)
-    assert "sequential: {}" in text
-    binding.write_text(text)
-    err = _run(tmp_path, capsys, str(ENGINE), "--calibrate", str(OTHER), "--binding", str(binding))
-    assert "logs: thresholds.sequential: testbed replay does not run the sequential test yet" in err

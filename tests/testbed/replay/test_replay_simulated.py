@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -11,12 +12,11 @@ import pytest
 
 from testbed.cli import main
 from testbed.config import scenario_from_text
-from testbed.replay.calibrate import ReplayCalibration
 from testbed.replay.flight import load_flight
 from testbed.replay.run import replay_flight
-from testbed.replay.unit import build_unit
 from testbed.run import run_scenario
-from testbed.run.calibrate.calibration import fly
+from testbed.run.flights import fly
+from testbed.run.unit import build_unit
 
 ROOT = Path(__file__).resolve().parents[3]
 SCENARIO = """
@@ -60,8 +60,8 @@ def test_replayed_csv_raises_the_runs_alarms(flown) -> None:
     unit = build_unit(scenario.model)
     flight = load_flight([csv], unit.declared, unit.units, tuple(unit.model.knowns))
     np.testing.assert_array_equal(flight.time, result.log.time)  # the log's own grid, exactly
-    cal = ReplayCalibration("sim", ("sim",), dict(result.fdi.parameters), None, result.calibration, 0.0)
-    replayed = replay_flight(unit.with_parameters(result.fdi.parameters), flight, cal)
+    cal = replace(result.calibration, parameters=dict(result.fdi.parameters))
+    replayed = replay_flight(unit, flight, cal)
     ran = result.detection.by_name()
     assert replayed.active, "no residual took part"
     assert set(replayed.active) == {n for n, c in result.calibration.residuals.items() if not c.excluded}
@@ -71,7 +71,7 @@ def test_replayed_csv_raises_the_runs_alarms(flown) -> None:
     assert any(ran[n].alarm_times for n in replayed.active), "the run raised no alarm to compare"
 
 
-def test_cli_replay_of_simulated_logs(flown) -> None:
+def test_cli_replay_of_simulated_logs(flown, capsys: pytest.CaptureFixture[str]) -> None:
     scenario, _, csv, tmp = flown
     calib = [_csv(fly(scenario.fault_free(), seed), tmp / f"ff{seed}.csv") for seed in (101, 102)]
     out = tmp / "replays"
@@ -104,12 +104,13 @@ def test_cli_replay_of_simulated_logs(flown) -> None:
     assert all(u.values()) and u["time_s"] == "s", [c for c, x in u.items() if not x]
     assert all(u[r["id"]] not in ("", "?") for r in s["residuals"] if r["id"] in u), u
     assert s["channels"]["not_logged"] == [] and s["bank"]["active"] > 0
-    assert s["calibration"]["cached"] is False and list((out / ".calibration").glob("replay-*.json"))
+    assert list((out / ".calibration").glob("calibration-*.json"))
     # the same logs again: the calibration comes from the cache, with the same thresholds
     args = ["replay", str(csv), "--model", "propulsion_airdata", "--calibrate", *map(str, calib)]
-    assert main([*args, "--out", str(out), "--quiet", "--no-plot"]) == code
+    capsys.readouterr()
+    assert main([*args, "--out", str(out), "--no-plot"]) == code
+    assert "calibration: cached" in capsys.readouterr().err
     again = json.loads((folder / "summary.json").read_text())
-    assert again["calibration"]["cached"] is True
     assert again["calibration"]["key"] == s["calibration"]["key"]
     assert again["alarms"] == s["alarms"] and again["residuals"] == s["residuals"]
     # one calibration log changed by one sample: another key (keyed by the logs' bytes)
@@ -119,4 +120,4 @@ def test_cli_replay_of_simulated_logs(flown) -> None:
     df.to_csv(changed, index=False)
     assert main([*args[:-1], str(changed), "--out", str(out), "--quiet", "--no-plot"]) in (0, 1)
     third = json.loads((folder / "summary.json").read_text())
-    assert third["calibration"]["cached"] is False and third["calibration"]["key"] != s["calibration"]["key"]
+    assert third["calibration"]["key"] != s["calibration"]["key"]

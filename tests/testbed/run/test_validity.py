@@ -21,11 +21,11 @@ import pytest
 from testbed.cli import main
 from testbed.config import Scenario, load_scenario
 from testbed.run import RunResult
-from testbed.run.calibrate.calibration import Calibration, calibrate
+from testbed.run.calibrate.calibration import Calibration
 from testbed.run.detect.validity import validity_alarms
-from testbed.run.flights import fly, sensor_stream, simulated
+from testbed.run.flights import fly, fly_flight, sensor_stream, simulated
 from testbed.run.isolate.isolation import hypotheses
-from testbed.run.pipeline import score_flight
+from testbed.run.pipeline import calibrate_unit, score_flight
 from testbed.run.results import human_summary, summary
 from testbed.run.unit import FdiUnit, scenario_unit
 from testbed.truth.faults import FaultSpec
@@ -42,7 +42,8 @@ def unit() -> tuple[Scenario, FdiUnit, Calibration]:
     base = load_scenario(ROOT / "scenarios" / "propulsion_blade.yaml")
     base = replace(base, truth=replace(base.truth, duration=25.0, faults=()))
     fdi = scenario_unit(base, seed=1)
-    cal, _ = calibrate(base, fdi, (11, 12))
+    flights = [fly_flight(base, fdi, s) for s in (11, 12)]
+    cal, _ = calibrate_unit(fdi, flights, base.fdi.thresholds, key="test")
     return base, fdi, cal
 
 
@@ -54,15 +55,16 @@ def _scored(
     fdi = fdi or own
     sc = replace(base, truth=replace(base.truth, faults=(fault,) if fault else ()))
     result = RunResult(
-        scenario=sc,
-        seeds=SEEDS,
+        name=sc.name,
         fdi=fdi,
         calibration=cal,
-        log=None,
+        policy=sc.fdi.thresholds,
+        scenario=sc,
+        seeds=SEEDS,
         hypotheses=hypotheses(fdi.model, fdi.declared),
     )
-    result.log = fly(sc, SEEDS["flight"])
-    score_flight(result, cal)
+    result.flight = fly_flight(sc, fdi, SEEDS["flight"])
+    score_flight(result)
     return result
 
 
