@@ -72,7 +72,7 @@ from .structural import Equation, StructuralModel
 from .symbolic import Role, SymbolicData, Variable
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..placement import SensorCandidate
+    from .sensors import SensorCandidate
 
 TOP_KEYS = (
     "name",
@@ -511,7 +511,7 @@ def sensor_candidates_from_yaml(
         For a non-mapping section, a name that is not an unknown (with a near-miss
         suggestion), an unknown entry key, or a cost that is not a number >= 0.
     """
-    from ..placement import SensorCandidate  # lazy: fdi.placement imports fdi.model
+    from .sensors import SensorCandidate
 
     if spec is None:
         return ()

@@ -292,19 +292,6 @@ class StructuralModel:
             ],
         }
 
-    def to_networkx(self) -> Any:
-        """The bipartite structure graph (:func:`fdi.structure.graph.to_networkx`)."""
-        from ..structure.graph import to_networkx
-
-        return to_networkx(self)
-
-    @classmethod
-    def from_networkx(cls, graph: Any, *, name: str | None = None) -> StructuralModel:
-        """A model from a bipartite graph (:func:`fdi.structure.graph.from_networkx`)."""
-        from ..structure.graph import from_networkx
-
-        return from_networkx(graph, name=name)
-
     def with_all_solvable(self) -> StructuralModel:
         """A copy in which every unknown of every equation is solvable (FDT's view)."""
         eqs = tuple(

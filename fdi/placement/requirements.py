@@ -5,38 +5,16 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 from ..errors import AnalysisError, did_you_mean
+from ..model.sensors import SensorCandidate
 from ..model.structural import Equation, StructuralModel
 
 Basis = Literal["mixed", "int", "realizable"]
 BASES: tuple[str, ...] = ("mixed", "int", "realizable")
 Goal = Literal["detectability", "isolability"]
 SENSOR_GROUP = "new sensors"
-
-
-@dataclass(frozen=True)
-class SensorCandidate:
-    """An unknown that could be measured, and what the sensor costs.
-
-    Attributes
-    ----------
-    variable : str
-        An unknown of the model.
-    cost : float
-        Price of the sensor (any unit: money, mass, effort); finite and >= 0.
-    note : str
-        What the sensor would be, for reports.
-    """
-
-    variable: str
-    cost: float = 1.0
-    note: str = ""
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form."""
-        return {"variable": self.variable, "cost": self.cost, **({"note": self.note} if self.note else {})}
 
 
 @dataclass(frozen=True, order=True)

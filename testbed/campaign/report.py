@@ -91,17 +91,18 @@ def plot_delay_ecdf(
         if fam is not None:
             groups += [(bin_label(lo, hi), sel) for (lo, hi), sel in binned(fam, fr)]
         for k, (label, sel) in enumerate(groups):
-            x, _ = ecdf([r.detection_delay_s for r in sel if r.detected and r.detection_delay_s is not None])
+            delays = [r.detection_delay_s for r in sel if r.detected and r.detection_delay_s is not None]
             if not sel:
                 continue
-            y = [(i + 1) / len(sel) for i in range(len(x))]
+            x, p = ecdf(delays)
+            y = [q * len(delays) / len(sel) for q in p]  # the share of all runs of the bin
             ax.step(
                 [0.0, *x],
                 [0.0, *y],
                 where="post",
                 lw=1.8 if k == 0 else 1.0,
                 color="k" if k == 0 else None,
-                label=f"{label} ({len(x)}/{len(sel)} detected)",
+                label=f"{label} ({len(delays)}/{len(sel)} detected)",
             )
         ax.set_xlabel("detection delay [s]")
         ax.set_ylabel("share of faulty runs detected within the delay [-]")

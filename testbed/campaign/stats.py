@@ -1,7 +1,7 @@
 """Campaign statistics from the stored rows (the metrics and intervals cited below).
 
 * Detection probability per fault family and magnitude bin: detected faulty runs over
-  scored faulty runs, with the Wilson score interval (:func:`wilson`). Its *chance* level is
+  scored faulty runs, with the Wilson score interval (:func:`testbed.intervals.wilson`). Its *chance* level is
   the probability that a false alarm alone falls after the onset: the mean over the faulty
   runs of ``1 - exp(-rate * (end - onset))``, with the fault-free false-alarm rate.
 * False alarms per flight hour: alarms (rising edges of any residual's filtered alarm) over
@@ -35,9 +35,10 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
-from scipy.stats import chi2, norm
 
 from testbed.config.campaign import FaultFamily, dispersion_bins, dispersion_from_dict, family_from_dict
+from testbed.intervals import auc, ecdf, roc_curve, wilson
+from testbed.intervals import poisson_rate as rate_interval
 
 from .rows import Row
 
@@ -47,91 +48,12 @@ NO_ALARM = "(no alarm)"
 FAULT_FREE = "none (fault-free)"
 
 
-def wilson(k: int, n: int, confidence: float = 0.95) -> tuple[float, float] | None:
-    """Wilson score interval of a binomial proportion ``k / n`` (None when ``n == 0``).
-
-    Examples
-    --------
-    >>> [round(x, 4) for x in wilson(8, 10)]
-    [0.4902, 0.9433]
-    >>> wilson(0, 20)[0], round(wilson(0, 20)[1], 4)
-    (0.0, 0.1611)
-    """
-    if n <= 0:
-        return None
-    z = float(norm.ppf(0.5 + confidence / 2))
-    p = k / n
-    den = 1 + z * z / n
-    center = (p + z * z / (2 * n)) / den
-    half = z / den * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    lo = 0.0 if k == 0 else max(0.0, center - half)
-    hi = 1.0 if k == n else min(1.0, center + half)
-    return (lo, hi)
-
-
-def poisson_interval(k: int, confidence: float = 0.95) -> tuple[float, float]:
-    """Exact (Garwood, chi-square based) interval of a Poisson mean given ``k`` events.
-
-    Examples
-    --------
-    >>> [round(x, 4) for x in poisson_interval(0)]
-    [0.0, 3.6889]
-    >>> [round(x, 4) for x in poisson_interval(5)]
-    [1.6235, 11.6683]
-    """
-    a = 1 - confidence
-    lo = 0.0 if k == 0 else float(chi2.ppf(a / 2, 2 * k)) / 2
-    hi = float(chi2.ppf(1 - a / 2, 2 * k + 2)) / 2
-    return (lo, hi)
-
-
 def poisson_rate(k: int, hours: float, confidence: float = 0.95) -> dict[str, Any]:
     """Events per hour with its exact Poisson interval."""
     if hours <= 0:
         return {"alarms": k, "hours": 0.0, "rate_per_hour": None, "ci": None}
-    lo, hi = poisson_interval(k, confidence)
-    return {"alarms": k, "hours": hours, "rate_per_hour": k / hours, "ci": [lo / hours, hi / hours]}
-
-
-def ecdf(values: Sequence[float]) -> tuple[list[float], list[float]]:
-    """Empirical CDF: sorted values and the share of values at or below each."""
-    x = sorted(float(v) for v in values)
-    n = len(x)
-    return x, [(i + 1) / n for i in range(n)]
-
-
-def auc(neg: Sequence[float], pos: Sequence[float]) -> float | None:
-    """P(score of a positive > score of a negative), ties counted half (Mann-Whitney).
-
-    Examples
-    --------
-    >>> auc([0.1, 0.4], [0.5, 0.4])
-    0.875
-    """
-    if not len(neg) or not len(pos):
-        return None
-    n = np.asarray(neg, float)
-    p = np.asarray(pos, float)
-    greater = (p[:, None] > n[None, :]).sum()
-    ties = (p[:, None] == n[None, :]).sum()
-    return float((greater + 0.5 * ties) / (len(n) * len(p)))
-
-
-def roc_curve(neg: Sequence[float], pos: Sequence[float]) -> tuple[list[float], list[float], list[float]]:
-    """(multiplier, FPR, TPR) at every distinct score, from (0, 0) (multiplier at the largest
-    score) down to multipliers just above 0; alarm at ``m`` means score > ``m``."""
-    n = np.asarray(neg, float)
-    p = np.asarray(pos, float)
-    levels = sorted({*n.tolist(), *p.tolist()}, reverse=True)
-    ms, fpr, tpr = [], [], []
-    for s in levels:
-        ms.append(s)
-        fpr.append(float((n > s).mean()) if len(n) else 0.0)
-        tpr.append(float((p > s).mean()) if len(p) else 0.0)
-    ms.append(0.0)
-    fpr.append(float((n > 0).mean()) if len(n) else 0.0)
-    tpr.append(float((p > 0).mean()) if len(p) else 0.0)
-    return ms, fpr, tpr
+    lo, hi = rate_interval(k, hours, confidence)
+    return {"alarms": k, "hours": hours, "rate_per_hour": k / hours, "ci": [lo, hi]}
 
 
 def _scored(rows: Sequence[Row]) -> list[Row]:
@@ -282,11 +204,12 @@ def campaign_summary(
             "bins": [],
         }
         d_entry = {"family": fam.label, **_delays(fr), "bins": []}
-        x, y = ecdf([r.detection_delay_s for r in fr if r.detected and r.detection_delay_s is not None])
+        found = [r.detection_delay_s for r in fr if r.detected and r.detection_delay_s is not None]
+        x, y = ecdf(found)
         d_entry["ecdf"] = {
             "delay": x,
             "fraction_of_detected": y,
-            "fraction_of_faulty": [(i + 1) / len(fr) for i in range(len(x))],
+            "fraction_of_faulty": [q * len(found) / len(fr) for q in y] if fr else [],
         }
         pos = [r.critical_post or 0.0 for r in fr]
         r_entry = {

@@ -122,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
         unit, cal_flights, results=args.out, identify=not args.no_identify, only=runnable, progress=progress
     )
     structure = what_logs_show(unit.model, unit.declared, flight.logged)
-    result = replay_flight(unit, flight, cal, structure=structure)
+    result = replay_flight(unit, flight, cal, structure=structure, label=_label(flight.name))
     folder = write_results(result, args.out, plot=not args.no_plot)
     s = result.summary()
     if args.json:
@@ -131,6 +131,18 @@ def run(args: argparse.Namespace) -> int:
         print(human_summary(s))
         print(f"results: {folder}")
     return 0 if s["verdict"]["pass"] else 1
+
+
+def _label(name: str) -> str | None:
+    """The failure type a dataset's file name states (ALFA's naming), or None."""
+    from testbed.errors import ScenarioError
+    from testbed.replay.evaluate import failure_of
+
+    try:
+        kind = failure_of(name)
+    except ScenarioError:
+        return None
+    return None if kind == "none" else kind
 
 
 def _unit(args: argparse.Namespace):  # -> FdiUnit

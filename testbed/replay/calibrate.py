@@ -6,7 +6,9 @@ of runs, campaigns and replays, on the fault-free segments of recorded flights:
 1. **Identification**: the parameters the binding gives a prior standard deviation
    (``logs.identify``; the model's parameter file holds the prior means) are estimated on the
    segments (:func:`testbed.run.calibrate.identification.identify_unit`). A residual enters
-   the fit on the segments whose flights log what it reads.
+   the fit on the segments whose flights log what it reads; when none of the residuals the
+   binding fits can run on any segment (they read a channel these logs do not hold), the
+   parameters keep their prior values, with a warning.
 2. **Thresholds** under the binding's replay policy (``logs.thresholds``: per-sample bands or
    the sequential, rate-set tests), each residual from the segments it can run on; a
    residual needs data from :data:`MIN_LOGS` logs. ``only`` names the residuals the replayed
@@ -36,7 +38,7 @@ from testbed.config import ThresholdPolicy
 from testbed.errors import ScenarioError, SimulationError
 from testbed.run.cache import cache_dir, code_version
 from testbed.run.calibrate.calibration import Calibration, EstimationCalibration
-from testbed.run.calibrate.identification import log_spec
+from testbed.run.calibrate.identification import IdentifySpec, fitted_residuals, log_spec
 from testbed.run.isolate.estimation import calibrate_estimation
 from testbed.run.isolate.isolation import hypotheses
 from testbed.run.pipeline import cached, calibrate_unit
@@ -94,6 +96,14 @@ def calibration_key(
     return hashlib.sha256(json.dumps(payload).encode()).hexdigest()[:20]
 
 
+def _fittable(unit: FdiUnit, spec: IdentifySpec, segments: Sequence[Flight]) -> bool:
+    """Can any residual the identification fits run on at least one segment?"""
+    chosen = fitted_residuals(unit, spec)
+    names = unit.names if chosen is None else chosen
+    runnable = {n for f in segments for n, why in unit.evaluable(f).items() if not why}
+    return any(n in runnable for n in names)
+
+
 def calibrate_replay(
     unit: FdiUnit,
     flights: Sequence[LoggedFlight],
@@ -129,13 +139,23 @@ def calibrate_replay(
         return calibrate_estimation(u, first, cal, policy, hyps, model_error=model_error)
 
     def make() -> Calibration:
+        ident = spec
+        if ident is not None and not _fittable(unit, ident, segments):
+            # the residuals that inform the parameters read channels these logs do not hold
+            # (the throttle of the vfr_hud export, say): the parameters keep their prior values
+            if progress:
+                progress(
+                    "identification: warning: no residual of logs.identify can run on the calibration logs "
+                    "(they do not log what those residuals read); the parameters keep their prior values"
+                )
+            ident = None
         try:
             cal, _ = calibrate_unit(
                 unit,
                 segments,
                 policy,
                 key=key,
-                identify=spec,
+                identify=ident,
                 fit=segments,
                 estimation=estimation,
                 only=only,

@@ -32,7 +32,6 @@ E. B. Wilson, "Probable inference, the law of succession, and statistical infere
 
 from __future__ import annotations
 
-import math
 import time as _time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -40,9 +39,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from scipy.stats import chi2, norm
 
 from testbed.errors import ScenarioError
+from testbed.intervals import poisson_rate, wilson
 from testbed.run.results import RunResult
 from testbed.run.unit import FdiUnit
 
@@ -107,33 +106,6 @@ def discover(folder: Path) -> list[DatasetFlight]:
         files = (p, extra) if extra.is_file() else (p,)
         out.append(DatasetFlight(p.stem, files, failure_of(p.stem)))
     return out
-
-
-def poisson_interval(k: int, exposure: float, level: float = 0.95) -> tuple[float, float]:
-    """Exact (Garwood) interval of a Poisson rate: ``k`` events in ``exposure``.
-
-    Examples
-    --------
-    >>> lo, hi = poisson_interval(0, 0.5)
-    >>> lo, round(hi, 2)
-    (0.0, 7.38)
-    """
-    a = 1.0 - level
-    lo = 0.0 if k == 0 else chi2.ppf(a / 2, 2 * k) / 2.0
-    hi = chi2.ppf(1 - a / 2, 2 * k + 2) / 2.0
-    return (float(lo / exposure), float(hi / exposure))
-
-
-def wilson(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
-    """Wilson score interval of a proportion ``k / n``."""
-    if n == 0:
-        return (0.0, 1.0)
-    z = float(norm.ppf(1 - (1 - level) / 2))
-    p = k / n
-    d = 1 + z * z / n
-    c = (p + z * z / (2 * n)) / d
-    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return (max(0.0, c - h), min(1.0, c + h))
 
 
 def fault_free_window(result: RunResult) -> tuple[float, float]:
@@ -210,7 +182,7 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
     """Pooled false alarms per flight hour and detection per failure type (module docstring)."""
     hours = sum(r["flight_hours"] for r in rows)
     fa = sum(r["false_alarms"] for r in rows)
-    lo, hi = poisson_interval(fa, hours) if hours > 0 else (0.0, math.inf)
+    lo, hi = poisson_rate(fa, hours)
     out: dict[str, Any] = {
         "fault_free_hours": round(hours, 4),
         "fault_free_minutes": round(60 * hours, 2),
@@ -226,7 +198,7 @@ def summarise(rows: list[dict[str, Any]]) -> dict[str, Any]:
             continue
         k = sum(bool(r["detected"]) for r in sel)
         delays = [r["detection_delay_s"] for r in sel if r["detection_delay_s"] is not None]
-        w = wilson(k, len(sel))
+        w = wilson(k, len(sel)) or (0.0, 1.0)
         out["by_failure"][f] = {
             "flights": len(sel),
             "detected": k,

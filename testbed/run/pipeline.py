@@ -40,7 +40,7 @@ from .calibrate.calibration import (
 )
 from .calibrate.identification import IdentifySpec, identify_unit, scenario_spec
 from .calibrate.sensitivity import direction_consistent, emulate, first_responders, one_way
-from .detect.bands import RunDetection, detect
+from .detect.bands import RunDetection, conditioned, detect
 from .detect.sequential import detect_sequential, flight_frames
 from .detect.validity import validity_alarms
 from .flights import fly_flight
@@ -285,7 +285,7 @@ def _detect_bands(result: RunResult, flight: Flight, cal: Calibration) -> None:
     """Residuals of ``flight`` (wrapped, tared, low-passed), their flags and the detection."""
     policy, fdi = result.policy, result.fdi
     res = fdi.evaluate(flight)
-    result.residuals = fdi.conditioned(res, flight.time, policy)
+    result.residuals = conditioned(fdi, res, flight.time, policy)
     result.flags = {n: np.asarray(v) for n, v in res.flags.items()}
     result.detection, result.ratios, result.alarms = detect(
         flight.time,

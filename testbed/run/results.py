@@ -569,14 +569,15 @@ def human_summary(s: dict[str, Any]) -> str:
             f"filter {cal['filter']['kind']}"
         )
     if replay and s["onset_s"] is not None:
-        f0 = s["faults"][0]
+        kind = s["faults"][0]["kind"]
+        what = "failure" if kind == "labelled failure" else f"{kind} failure"
         if s["detection_time_s"] is not None:
             lines.append(
-                f"  {f0['kind']} failure labelled at {s['onset_s']:.2f} s: detected at {s['detection_time_s']:.2f} s "
+                f"  {what} labelled at {s['onset_s']:.2f} s: detected at {s['detection_time_s']:.2f} s "
                 f"(delay {s['detection_delay_s']:.2f} s)"
             )
         else:
-            lines.append(f"  {f0['kind']} failure labelled at {s['onset_s']:.2f} s: NOT detected")
+            lines.append(f"  {what} labelled at {s['onset_s']:.2f} s: NOT detected")
     elif s["detected"] and s["detection_time_s"] is not None:
         lines.append(f"  detected at {s['detection_time_s']:.2f} s (delay {s['detection_delay_s']:.2f} s)")
     elif s["faults"]:

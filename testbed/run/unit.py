@@ -28,7 +28,7 @@ from fdi.errors import ModelError, did_you_mean
 from fdi.model import StructuralModel, load_model
 from fdi.resgen import ConditionedSearch, ResidualGenerator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash, unique_names
-from testbed.config import BankChoice, ModelBinding, Scenario, ThresholdPolicy, bank_file, load_binding
+from testbed.config import BankChoice, ModelBinding, Scenario, bank_file, load_binding
 from testbed.config.scenario import packaged_models, resolve_model
 from testbed.errors import ScenarioError
 from testbed.truth.parameters import load_parameters, parameters_path
@@ -198,25 +198,6 @@ class FdiUnit:
             out = self.bank.run(flight.time, sig)
         nan = np.full(len(flight.time), np.nan)
         return replace(out, residuals={**out.residuals, **dict.fromkeys(gone, nan)})
-
-    def conditioned(
-        self, result: BankResult, time: np.ndarray, policy: ThresholdPolicy
-    ) -> dict[str, np.ndarray]:
-        """Residuals wrapped (angles), tared over the policy's baseline and low-passed."""
-        from .detect.bands import condition
-
-        angles = self.angle_residuals
-        return {
-            n: condition(
-                result.residuals[n],
-                time,
-                settling=policy.settling,
-                baseline=policy.baseline,
-                angle=n in angles,
-                lowpass=policy.lowpass,
-            )
-            for n in self.names
-        }
 
 
 # --------------------------------------------------------------------------- the builder

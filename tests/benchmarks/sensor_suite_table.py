@@ -19,8 +19,8 @@ import numpy as np
 import pandas as pd
 
 import fdi
-from testbed.campaign.stats import wilson
 from testbed.config.binding import parse_binding
+from testbed.intervals import wilson
 
 MODELS = Path(fdi.__file__).parent / "models"
 

@@ -40,7 +40,7 @@ from testbed.config.loader import from_data, jsonable
 from testbed.errors import SimulationError
 from testbed.signals.flight import Flight
 
-from ..detect.bands import exceedance_ratio, filtered_alarm, rising_edges
+from ..detect.bands import conditioned, exceedance_ratio, filtered_alarm, rising_edges
 from ..detect.compensation import Frames
 from ..detect.sequential import SequentialCalibration, flight_frames
 from ..flights import SimulatedFlight, fly_flight
@@ -171,7 +171,7 @@ def record_flight(
     if policy.sequential is not None:
         fr = flight_frames(unit, flight, policy.sequential)
         return CalibrationFlight(index, int(seed), t, None, None, unit_index, fr, flight.name)
-    residuals = unit.conditioned(unit.evaluate(flight), t, policy)
+    residuals = conditioned(unit, unit.evaluate(flight), t, policy)
     return CalibrationFlight(index, int(seed), t, residuals, None, unit_index, None, flight.name)
 
 

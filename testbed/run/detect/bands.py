@@ -30,12 +30,17 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.signal import lfilter
 
-from testbed.config import Cusum, Persistence, TemporalFilter
+from testbed.config import Cusum, Persistence, TemporalFilter, ThresholdPolicy
+
+if TYPE_CHECKING:  # pragma: no cover
+    from fdi.numeric import BankResult
+
+    from ..unit import FdiUnit
 
 
 def persistence(exceed: np.ndarray, k: int, n: int) -> np.ndarray:
@@ -336,3 +341,20 @@ def detect(
         )
     end = float(time[-1]) if len(time) else 0.0
     return score_run(dets, onset=onset, settling=settling, end=end), us, alarms
+
+
+def conditioned(unit: FdiUnit, result: BankResult, time: np.ndarray, policy: ThresholdPolicy) -> dict[str, np.ndarray]:
+    """A unit's residuals wrapped (angles), tared over the policy's baseline and low-passed
+    (:func:`condition`): what calibration and detection read."""
+    angles = unit.angle_residuals
+    return {
+        n: condition(
+            result.residuals[n],
+            time,
+            settling=policy.settling,
+            baseline=policy.baseline,
+            angle=n in angles,
+            lowpass=policy.lowpass,
+        )
+        for n in unit.names
+    }

@@ -268,7 +268,7 @@ def calibrate_estimation(
             ref = (time >= t_f - REFERENCE) & (time < t_f)
             win = (time >= ta) & (time <= ta + WINDOW)
             x = np.asarray(healthy[n], dtype=float)
-            d = x[win] - float(np.nanmean(x[ref]))
+            d = x[win] - _mean(x[ref])
             parts.append(np.angle(np.exp(1j * d)) if n in angles else d)
         allx = np.concatenate(parts)
         if not np.isfinite(allx).all():
@@ -355,6 +355,12 @@ def calibrate_estimation(
     )
 
 
+def _mean(x: np.ndarray) -> float:
+    """The mean of the finite samples (NaN when there is none: the residual cannot run there)."""
+    x = x[np.isfinite(x)]
+    return float(x.mean()) if len(x) else math.nan
+
+
 def _alarms(x: np.ndarray, fit: FaultFit, c: Any, ta: float, angle: bool) -> bool:
     """Does residual ``x`` (tared before the onset) leave its calibrated band for a tenth of
     the fit window?"""
@@ -362,10 +368,10 @@ def _alarms(x: np.ndarray, fit: FaultFit, c: Any, ta: float, angle: bool) -> boo
         return False
     w = (fit.time >= ta) & (fit.time <= ta + WINDOW)
     ref = (fit.time >= fit.onset - REFERENCE) & (fit.time < fit.onset)
-    d = x[w] - float(np.nanmean(x[ref]))
+    d = x[w] - _mean(x[ref])
     if angle:
         d = np.angle(np.exp(1j * d))
-    return bool(np.mean(np.abs(d) > c.threshold * c.std) > 0.1)
+    return bool(len(d)) and bool(np.mean(np.abs(d) > c.threshold * c.std) > 0.1)
 
 
 def _run(

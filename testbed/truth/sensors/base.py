@@ -18,7 +18,7 @@ from __future__ import annotations
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Annotated, ClassVar
+from typing import TYPE_CHECKING, Annotated, ClassVar
 
 import numpy as np
 
@@ -26,7 +26,9 @@ from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
 from testbed.fields import Spec, check_fields
 
-from ..faults.base import SensorFault
+if TYPE_CHECKING:  # pragma: no cover
+    from ..faults.base import SensorFault
+
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from fdi.errors import ModelError
 from fdi.model import load_model
 from fdi.model.structural import StructuralModel, model_from_rows
-from fdi.structure import dulmage_mendelsohn, structural_rank
+from fdi.structure import dulmage_mendelsohn, from_networkx, structural_rank, to_networkx
 
 
 @pytest.fixture(scope="module")
@@ -20,17 +20,17 @@ def uav() -> StructuralModel:
 
 
 def test_round_trip_keeps_everything(uav: StructuralModel) -> None:
-    g = uav.to_networkx()
+    g = to_networkx(uav)
     assert nx.is_bipartite(g)
     eqs = {n for n, d in g.nodes(data=True) if d["bipartite"] == 0}
     assert eqs == set(uav.equation_names) and len(g) == uav.n_equations + uav.n_unknowns
-    back = StructuralModel.from_networkx(g)
+    back = from_networkx(g)
     assert back == uav and back.name == uav.name
     assert back.derivatives == uav.derivatives and back.faults == uav.faults
 
 
 def test_networkx_matching_agrees_on_the_uav(uav: StructuralModel) -> None:
-    g = uav.to_networkx()
+    g = to_networkx(uav)
     matching = nx.bipartite.hopcroft_karp_matching(g, top_nodes=list(uav.equation_names))
     assert len(matching) // 2 == structural_rank(uav)
 
@@ -48,7 +48,7 @@ def test_dm_parts_agree_with_networkx(structure: list[list[str]]) -> None:
     """G+ = equations reachable from an unmatched equation by alternating paths (Dulmage and
     Mendelsohn 1958), checked against a matching networkx computes on its own."""
     m = model_from_rows(structure)
-    g = m.to_networkx()
+    g = to_networkx(m)
     top = list(m.equation_names)
     mate = nx.bipartite.hopcroft_karp_matching(g, top_nodes=top)
     assert len(mate) // 2 == structural_rank(m)
@@ -67,4 +67,4 @@ def test_dm_parts_agree_with_networkx(structure: list[list[str]]) -> None:
 def test_a_graph_without_sides_is_a_clear_error() -> None:
     g = nx.Graph([("e1", "x")])
     with pytest.raises(ModelError, match="bipartite=0"):
-        StructuralModel.from_networkx(g)
+        from_networkx(g)

@@ -14,7 +14,8 @@ from hypothesis import strategies as st
 from scipy.stats import binom, poisson
 
 from testbed.campaign import Row, campaign_from_text, campaign_summary, format_summary
-from testbed.campaign.stats import auc, ecdf, poisson_interval, poisson_rate, roc_curve, wilson
+from testbed.campaign.stats import poisson_rate
+from testbed.intervals import auc, ecdf, poisson_interval, roc_curve, wilson
 
 SCENARIOS = Path(__file__).resolve().parents[3] / "scenarios"
 CAMPAIGN = """\
@@ -205,7 +206,9 @@ def test_roc_curve_starts_at_the_origin() -> None:
 
 
 def test_ecdf() -> None:
-    assert ecdf([3.0, 1.0, 2.0]) == ([1.0, 2.0, 3.0], [1 / 3, 2 / 3, 1.0])
+    assert ecdf([3.0, 1.0, 2.0]) == ([1.0, 2.0, 3.0], pytest.approx([1 / 3, 2 / 3, 1.0]))
+    assert ecdf([2.0, 2.0, 5.0]) == ([2.0, 5.0], pytest.approx([2 / 3, 1.0]))  # ties: one step
+    assert ecdf([]) == ([], [])
 
 
 def test_detection_probability_per_magnitude_bin(summary: dict) -> None:
@@ -237,8 +240,8 @@ def test_delays(summary: dict) -> None:
     assert (d["n"], d["median"], d["max"]) == (4, 2.0, 3.0)
     assert d["p90"] == pytest.approx(np.quantile([1.0, 2.0, 2.0, 3.0], 0.9))
     fam = summary["delay"]["families"][0]
-    assert fam["ecdf"]["delay"] == [1.0, 2.0, 2.0, 3.0]
-    assert fam["ecdf"]["fraction_of_faulty"] == [1 / 8, 2 / 8, 3 / 8, 4 / 8]
+    assert fam["ecdf"]["delay"] == [1.0, 2.0, 3.0]  # the distinct delays: a step function
+    assert fam["ecdf"]["fraction_of_faulty"] == pytest.approx([1 / 8, 3 / 8, 4 / 8])
 
 
 def test_confusion_matrix(summary: dict) -> None:

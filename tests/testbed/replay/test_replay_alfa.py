@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 from scipy.stats import poisson
 
-from testbed.replay.evaluate import failure_of, poisson_interval, summarise, wilson
+from testbed.intervals import poisson_rate, wilson
+from testbed.replay.evaluate import failure_of, summarise
 from testbed.replay.flight import load_flight
 from testbed.replay.structure import channel_sets, logged_by_formats, what_logs_show
 from testbed.run.unit import FdiUnit, build_unit
@@ -112,10 +113,10 @@ def test_failure_types_and_intervals() -> None:
     assert failure_of("carbonZ_2018-09-11-14-52-54_left_aileron__right_aileron__failure") == "aileron"
     assert failure_of("carbonZ_2018-07-30-16-29-45_engine_failure_with_emr_traj") == "engine"
     # Garwood: the interval's ends are where the Poisson tail probabilities are 2.5 %
-    lo, hi = poisson_interval(4, 2.0)
+    lo, hi = poisson_rate(4, 2.0)
     assert poisson.sf(3, 2.0 * lo) == pytest.approx(0.025, rel=1e-6)
     assert poisson.cdf(4, 2.0 * hi) == pytest.approx(0.025, rel=1e-6)
-    assert poisson_interval(0, 1.0) == (0.0, pytest.approx(3.6889, abs=1e-4))
+    assert poisson_rate(0, 1.0) == (0.0, pytest.approx(3.6889, abs=1e-4))
     lo, hi = wilson(0, 3)
     assert lo == pytest.approx(0.0, abs=1e-12) and hi == pytest.approx(0.5615, abs=1e-4)
 
