@@ -483,7 +483,11 @@ class FaultFit:
             x = np.asarray(raw[n], dtype=float)
             ref = x[self.ref_index]
             ref = ref[np.isfinite(ref)]
-            c = (float(np.angle(np.mean(np.exp(1j * ref)))) if n in self.wrap else float(np.mean(ref))) if len(ref) else 0.0
+            c = (
+                (float(np.angle(np.mean(np.exp(1j * ref)))) if n in self.wrap else float(np.mean(ref)))
+                if len(ref)
+                else 0.0
+            )
             d = x[self.fit_index] - c
             rows.append(w * (_wrap(d) if n in self.wrap else d))
         return np.concatenate(rows)

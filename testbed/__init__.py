@@ -54,7 +54,9 @@ _API: dict[str, str] = {
     **dict.fromkeys(("TruthModel", "TruthConfig", "FlightLog", "FaultSpec"), "testbed.truth"),
     **dict.fromkeys(("build_unit", "scenario_unit", "FdiUnit"), "testbed.run.unit"),
     "Flight": "testbed.signals.flight",
-    **dict.fromkeys(("calibrate_from", "calibration_flight", "Calibration"), "testbed.run.calibrate.calibration"),
+    **dict.fromkeys(
+        ("calibrate_from", "calibration_flight", "Calibration"), "testbed.run.calibrate.calibration"
+    ),
     **dict.fromkeys(("run_scenario", "RunResult", "score_flight"), "testbed.run.pipeline"),
     "write_results": "testbed.run.results",
     **dict.fromkeys(("OnlineFdi", "fly_online"), "testbed.run.online"),

@@ -255,7 +255,9 @@ def select_residual_generators(
             (i, j) for i in range(len(faults)) for j in range(len(faults)) if i != j and target.isolable[i, j]
         ]
         failed: dict[tuple[int, int], str] = {}
-        bar = progress_bar(desc="fault-driven search", unit=" ILP", delay=2.0, disable=not progress, leave=False)
+        bar = progress_bar(
+            desc="fault-driven search", unit=" ILP", delay=2.0, disable=not progress, leave=False
+        )
         for round_no in range(max_rounds):
             pending: list[tuple[str, ...]] = []
             pending_gens: dict[tuple[str, ...], list[ResidualGenerator]] = {}

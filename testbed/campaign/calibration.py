@@ -57,7 +57,9 @@ def identify_task(campaign: Campaign, unit: int) -> dict[str, Any]:
         draw = campaign.calibration_draw(unit, j)
         flight = fly_flight(campaign.scenario(draw).fault_free(), fdi, draw.flight_seed)
         if flight.diverged:
-            return {"failure": f"identification flight {j} (seed {draw.flight_seed}): {flight.log.divergence}"}
+            return {
+                "failure": f"identification flight {j} (seed {draw.flight_seed}): {flight.log.divergence}"
+            }
         flights.append(flight)
     spec = scenario_spec(fdi, scenario, ident)
     identified, out = identify_unit(fdi, flights, spec, scenario.fdi.thresholds)
@@ -102,9 +104,7 @@ def identification_failure(unit: int, result: dict[str, Any]) -> SimulationError
     return SimulationError(f"FDI unit {unit}: {result['failure']}")
 
 
-def sensitivity_task(
-    campaign: Campaign, unit: int, index: int, calibration: Calibration
-) -> dict[str, Any]:
+def sensitivity_task(campaign: Campaign, unit: int, index: int, calibration: Calibration) -> dict[str, Any]:
     """Emulated fault responses and the fault-estimation block (noise levels, margin level)
     on calibration flight ``index`` of ``unit`` (a worker task), as a single run makes them."""
     draw = campaign.calibration_draw(unit, index)

@@ -263,7 +263,9 @@ def estimate_table(rows: Sequence[Row]) -> list[str]:
     ]
     for fam, sel in sorted(estimated_runs(rows).items()):
         detected = sum(1 for r in rows if r.ok and r.family == fam and r.detected)
-        err = sorted(abs(r.estimate - r.magnitude) for r in sel if r.estimate is not None and r.magnitude is not None)
+        err = sorted(
+            abs(r.estimate - r.magnitude) for r in sel if r.estimate is not None and r.magnitude is not None
+        )
         inside = sum(
             1
             for r in sel
@@ -272,7 +274,9 @@ def estimate_table(rows: Sequence[Row]) -> list[str]:
         )  # fmt: skip
         med = err[len(err) // 2] if err else None
         p90 = err[min(len(err) - 1, int(0.9 * len(err)))] if err else None
-        out.append(f"| {fam} | {len(sel)}/{detected} | {_f(med, '.3g')} | {_f(p90, '.3g')} | {inside}/{len(sel)} |")
+        out.append(
+            f"| {fam} | {len(sel)}/{detected} | {_f(med, '.3g')} | {_f(p90, '.3g')} | {inside}/{len(sel)} |"
+        )
     return out
 
 

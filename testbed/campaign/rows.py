@@ -347,7 +347,9 @@ def _score(result: RunResult, draw: RunDraw, scenario: Scenario, calibration: Ca
         ),
         structural_candidates=structural.candidates if structural is not None else (),
         structural_correct=(
-            bool(isolation_verdict(structural, injected, result.hypotheses, result.fdi.sensitivity)["correct"])
+            bool(
+                isolation_verdict(structural, injected, result.hypotheses, result.fdi.sensitivity)["correct"]
+            )
             if structural is not None and scenario.faults and det.detected
             else None
         ),

@@ -153,7 +153,11 @@ def _unit(args: argparse.Namespace):  # -> FdiUnit
         return build_unit(args.model, binding=args.binding, bank=args.bank)
     except ScenarioError as exc:
         msg = str(exc)
-        for prefix, option in (("model: ", "--model: "), ("bank: ", "--bank: "), ("model file", "--model: model file")):
+        for prefix, option in (
+            ("model: ", "--model: "),
+            ("bank: ", "--bank: "),
+            ("model file", "--model: model file"),
+        ):
             if msg.startswith(prefix):
                 msg = option + msg[len(prefix) :]
         raise ScenarioError(msg) from None

@@ -47,7 +47,9 @@ class LoggedFlight(Flight):
         from testbed.tables import NO_UNIT
 
         cols: dict[str, np.ndarray] = {v: np.asarray(x) for v, x in self.signals.items()}
-        fields = {v: (units.get(v) or "?", f"logged {v}, resampled onto the replay grid") for v in self.signals}
+        fields = {
+            v: (units.get(v) or "?", f"logged {v}, resampled onto the replay grid") for v in self.signals
+        }
         for v, ch in self.resampled.items():
             cols[f"hold_{v}"] = np.asarray(ch.hold).astype(bool)
             cols[f"gap_{v}"] = np.asarray(ch.gap).astype(bool)
@@ -233,9 +235,7 @@ def load_flight(
     # (a monitor that marks it from its first sample on would otherwise leave an integrated
     # state holding its last value); validity is reported per channel (sensor) of the binding
     by_channel = {binding.channel_of(v): val for v, val in validity.items()}
-    unusable = {
-        v: "failed: " + ", ".join(sorted(val.reasons)) for v, val in validity.items() if val.failed
-    }
+    unusable = {v: "failed: " + ", ".join(sorted(val.reasons)) for v, val in validity.items() if val.failed}
     return LoggedFlight(
         name=name or Path(paths[0]).stem,
         time=np.asarray(grid, dtype=float),

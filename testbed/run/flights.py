@@ -129,7 +129,9 @@ def monitor(unit: FdiUnit, log: FlightLog) -> dict[str, ChannelValidity]:
     return out
 
 
-def simulated(log: FlightLog, unit: FdiUnit, *, name: str = "", onset: float | None = None) -> SimulatedFlight:
+def simulated(
+    log: FlightLog, unit: FdiUnit, *, name: str = "", onset: float | None = None
+) -> SimulatedFlight:
     """The flight ``log`` as ``unit`` sees it: its known signals from the bound channels, NaN
     where the validity monitor marked a channel that feeds them (module docstring).
 
@@ -139,7 +141,9 @@ def simulated(log: FlightLog, unit: FdiUnit, *, name: str = "", onset: float | N
         When the unit has no truth-log binding (a unit of recorded logs only).
     """
     if unit.binding is None:
-        raise ScenarioError(f"model '{unit.model.name}' is bound to recorded logs only: it reads no truth flight")
+        raise ScenarioError(
+            f"model '{unit.model.name}' is bound to recorded logs only: it reads no truth flight"
+        )
     mapping = unit.binding.mapping
     signals = unit.binding.signals_from(log)
     validity = monitor(unit, log) if len(log.time) else {}
@@ -160,9 +164,7 @@ def simulated(log: FlightLog, unit: FdiUnit, *, name: str = "", onset: float | N
     )
 
 
-def from_channels(
-    name: str, time: np.ndarray, columns: Mapping[str, np.ndarray], unit: FdiUnit
-) -> Flight:
+def from_channels(name: str, time: np.ndarray, columns: Mapping[str, np.ndarray], unit: FdiUnit) -> Flight:
     """A flight from a table of truth-log channels (``testbed fly`` output, a CSV with the
     binding's channel names): the unit's bank inputs read through its binding, no validity
     monitor (the table holds the log rate, not the sensors' own samples)."""

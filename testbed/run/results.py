@@ -290,7 +290,9 @@ def _head(result: RunResult) -> dict[str, Any]:
         "kind": result.kind,
         "scenario": result.name,
         "model": result.fdi.model.name,
-        "description": sc.description if sc is not None else f"replay of {', '.join(p.name for p, _ in files)}",
+        "description": sc.description
+        if sc is not None
+        else f"replay of {', '.join(p.name for p, _ in files)}",
         "source": (str(sc.source) if sc.source else None) if sc is not None else [str(p) for p, _ in files],
         "seed": sc.seed if sc is not None else None,
         "seeds": (
@@ -328,7 +330,9 @@ def summary(result: RunResult) -> dict[str, Any]:
     det, iso, fl = result.detection, result.isolation, result.flight
     assert det is not None and iso is not None and cal is not None and fl is not None
     onset = result.onset
-    out["detected"] = det.detected if onset is not None else (bool(det.triggered()) if result.scenario is None else False)
+    out["detected"] = (
+        det.detected if onset is not None else (bool(det.triggered()) if result.scenario is None else False)
+    )
     out["detection_time_s"] = _r(det.detection_time)
     out["detection_delay_s"] = _r(det.detection_delay)
     out["false_alarms"] = det.false_alarms
@@ -528,7 +532,9 @@ def human_summary(s: dict[str, Any]) -> str:
     """A few lines for the terminal, for a run or a replay."""
     replay = s.get("kind") == "replay"
     if replay:
-        lines = [f"replay {s['scenario']} ({s['model']}, {s['duration_s']:.1f} s): {len(s.get('logs', []))} log(s)"]
+        lines = [
+            f"replay {s['scenario']} ({s['model']}, {s['duration_s']:.1f} s): {len(s.get('logs', []))} log(s)"
+        ]
         ch = s.get("channels") or {}
         if ch:
             lines.append(
@@ -554,7 +560,11 @@ def human_summary(s: dict[str, Any]) -> str:
         if replay
         else f"{cal['flights']} fault-free flights"
     )
-    bank = f"{s['bank']['size']} residuals" if not replay else f"{s['bank']['active']} of {s['bank']['size']} residuals active"
+    bank = (
+        f"{s['bank']['size']} residuals"
+        if not replay
+        else f"{s['bank']['active']} of {s['bank']['size']} residuals active"
+    )
     if seq:
         hi = seq["rate_interval_per_hour"][1]
         lines.append(

@@ -43,7 +43,9 @@ def main() -> None:
     found = re.search(r"at commit `([0-9a-f]+)`", (folder / "report.md").read_text())
     print(f"# {folder.name}: commit {found.group(1) if found else '?'}, root seed {meta.get('root_seed')}")
     print()
-    print("| fault | magnitude | residuals that see it | P_D | P_D within 5 s | median delay [s] | isolated to a set holding it | named alone |")
+    print(
+        "| fault | magnitude | residuals that see it | P_D | P_D within 5 s | median delay [s] | isolated to a set holding it | named alone |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     for family, g in rows[(rows.group == "faulty") & (rows.status == "ok")].groupby("family", sort=False):
         kind, target = family.split(":", 1)
@@ -52,7 +54,9 @@ def main() -> None:
             eqs = {binding.sensors[ch].equation for ch in channels}
             truths = {f"sensor:{ch}" for ch in channels}
         else:
-            comp = next((c for c in binding.components.values() if any(target in t for t in c.faults.values())), None)
+            comp = next(
+                (c for c in binding.components.values() if any(target in t for t in c.faults.values())), None
+            )
             eqs = set(comp.equations) if comp is not None else set()
             truths = {next((n for n, c in binding.components.items() if c is comp), target)}
         seeing = [r["name"] for r in bank["generators"] if eqs & set(r["faults"])]
@@ -71,7 +75,9 @@ def main() -> None:
     ff = rows[(rows.group == "fault_free") & (rows.status == "ok")]
     hours = float(ff.exposure_s.sum()) / 3600.0
     print()
-    print(f"Fault-free: {int(ff.false_alarms.sum())} false alarms in {hours:.3f} monitored hours ({len(ff)} runs).")
+    print(
+        f"Fault-free: {int(ff.false_alarms.sum())} false alarms in {hours:.3f} monitored hours ({len(ff)} runs)."
+    )
 
 
 if __name__ == "__main__":

@@ -125,5 +125,3 @@ def thresholds(
             drift_ratio=d,
         )
     return level, out
-
-

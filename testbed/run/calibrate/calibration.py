@@ -104,7 +104,9 @@ class Calibration:
     residuals: dict[str, ResidualCalibration]
     in_sample_alarms: dict[str, int]  #: filtered alarms on the calibration flights themselves
     seconds: float
-    sensitivity: dict[str, dict[str, float]] = field(default_factory=dict)  #: hypothesis -> residual -> response
+    sensitivity: dict[str, dict[str, float]] = field(
+        default_factory=dict
+    )  #: hypothesis -> residual -> response
     parameters: dict[str, float] = field(default_factory=dict)  #: identified values (empty: none)
     identification: Identification | None = None
     sequential: SequentialCalibration | None = None  #: the sequential detector, when used
@@ -164,7 +166,13 @@ class CalibrationFlight:
 
 
 def record_flight(
-    unit: FdiUnit, flight: Flight, policy: ThresholdPolicy, *, index: int = 0, seed: int = 0, unit_index: int = 0
+    unit: FdiUnit,
+    flight: Flight,
+    policy: ThresholdPolicy,
+    *,
+    index: int = 0,
+    seed: int = 0,
+    unit_index: int = 0,
 ) -> CalibrationFlight:
     """What :func:`calibrate_from` pools of one fault-free flight."""
     t = np.asarray(flight.time)
@@ -184,8 +192,12 @@ def calibration_flight(
     """
     flight = fly_flight(scenario.fault_free(), unit, seed)
     if flight.diverged:
-        return CalibrationFlight(index, int(seed), None, None, f"flight {flight.log.divergence}", unit_index), flight
-    return record_flight(unit, flight, scenario.fdi.thresholds, index=index, seed=seed, unit_index=unit_index), flight
+        return CalibrationFlight(
+            index, int(seed), None, None, f"flight {flight.log.divergence}", unit_index
+        ), flight
+    return record_flight(
+        unit, flight, scenario.fdi.thresholds, index=index, seed=seed, unit_index=unit_index
+    ), flight
 
 
 def calibrate_from(
@@ -219,13 +231,19 @@ def calibrate_from(
             "scenario is not flyable as configured"
         )
     monitored = float(
-        sum(max(0.0, float(f.time[-1]) - policy.live_from) for f in done if f.time is not None and len(f.time))
+        sum(
+            max(0.0, float(f.time[-1]) - policy.live_from) for f in done if f.time is not None and len(f.time)
+        )
     )
     names_of = [*(unit.names if unit is not None else ())]
     if policy.sequential is not None:
         if unit is None:
             raise SimulationError("the sequential calibration needs the FDI unit (unit=)")
-        skip = {n: "not evaluable on the replayed flight" for n in unit.names if only is not None and n not in only}
+        skip = {
+            n: "not evaluable on the replayed flight"
+            for n in unit.names
+            if only is not None and n not in only
+        }
         cal = _sequential_calibration(done, unit, policy, key, t0, skip)
         return replace(cal, flights=tuple(f.name for f in done), monitored_s=round(monitored, 3))
     assert done[0].residuals is not None
@@ -243,7 +261,9 @@ def calibrate_from(
             unused[n] = f"not calibrated (data from fewer than {min_flights} flights)"
     usable = [n for n in names if n not in unused]
     if not usable:
-        raise SimulationError("calibration: no residual of the bank can be evaluated on the calibration flights")
+        raise SimulationError(
+            "calibration: no residual of the bank can be evaluated on the calibration flights"
+        )
     pooled: dict[str, list[np.ndarray]] = {n: [] for n in usable}
     after: dict[str, list[np.ndarray]] = {n: [] for n in usable}
     tares: list[np.ndarray] = []
@@ -346,7 +366,9 @@ def calibrate(
         if record.failure is None and first is None:
             first = flight
         if progress:
-            what = f"{flight.time[-1]:.0f} s flown and evaluated" if record.failure is None else record.failure
+            what = (
+                f"{flight.time[-1]:.0f} s flown and evaluated" if record.failure is None else record.failure
+            )
             progress(
                 f"calibration flight {i + 1}/{len(seeds)} (seed {seed}): {what} in {time.perf_counter() - t1:.2f} s"
             )

@@ -107,8 +107,12 @@ def fitted_residuals(unit: FdiUnit, spec: IdentifySpec) -> list[str] | None:
         return None
     pairs = [(n, g) for n, g in zip(unit.names, unit.generators, strict=True) if g.residual in spec.residuals]
     if spec.smallest:
-        least = {e: min(len(g.mso) for _, g in pairs if g.residual == e) for e in {g.residual for _, g in pairs}}
-        pairs = [(n, g) for n, g in pairs if g.residual not in spec.smallest or len(g.mso) == least[g.residual]]
+        least = {
+            e: min(len(g.mso) for _, g in pairs if g.residual == e) for e in {g.residual for _, g in pairs}
+        }
+        pairs = [
+            (n, g) for n, g in pairs if g.residual not in spec.smallest or len(g.mso) == least[g.residual]
+        ]
     return [n for n, _ in pairs]
 
 

@@ -126,5 +126,3 @@ def calibrate_sequential(
         rate_interval=th.rate_interval,
         flight_s=max(float(f.time[-1] - f.time[0]) for f in fr if len(f.time)),
     )
-
-

@@ -343,7 +343,9 @@ def detect(
     return score_run(dets, onset=onset, settling=settling, end=end), us, alarms
 
 
-def conditioned(unit: FdiUnit, result: BankResult, time: np.ndarray, policy: ThresholdPolicy) -> dict[str, np.ndarray]:
+def conditioned(
+    unit: FdiUnit, result: BankResult, time: np.ndarray, policy: ThresholdPolicy
+) -> dict[str, np.ndarray]:
     """A unit's residuals wrapped (angles), tared over the policy's baseline and low-passed
     (:func:`condition`): what calibration and detection read."""
     angles = unit.angle_residuals

@@ -319,7 +319,9 @@ def calibrate_estimation(
                 continue  # the reference fault is not detected here: nothing to isolate
             pool = [g for g in candidates(trig, hyps, sigs)[0] if g in models]
             if h not in pool:
-                trials.append(EstimationTrial(alarm=ta, truth=h, source=source, note="not structurally consistent"))
+                trials.append(
+                    EstimationTrial(alarm=ta, truth=h, source=source, note="not structurally consistent")
+                )
                 continue
             emulated = FaultFit(
                 fdi.bank, time, fsig, onset=ta - LEAD, window=(ta, ta + WINDOW),
@@ -450,7 +452,11 @@ class EstimatedIsolation:
             "margin": (round(r.margin(), 3) if r and math.isfinite(r.margin()) else None),
             "best": best.to_json() if best else None,
             "estimates": [
-                {**e.to_json(), "margin": round(margins[e.hypothesis], 3), "raw_margin": round(raw[e.hypothesis], 3)}
+                {
+                    **e.to_json(),
+                    "margin": round(margins[e.hypothesis], 3),
+                    "raw_margin": round(raw[e.hypothesis], 3),
+                }
                 for e in r.estimates
             ]
             if r
@@ -518,7 +524,13 @@ def estimate_isolation(
         )  # fmt: skip
     except AnalysisError as exc:  # no usable residual or no reference window before the alarm
         return EstimatedIsolation(
-            fallback, None, tuple(pool), unestimated, level, (ta, t_end), str(exc).removeprefix("fault estimation: ")
+            fallback,
+            None,
+            tuple(pool),
+            unestimated,
+            level,
+            (ta, t_end),
+            str(exc).removeprefix("fault estimation: "),
         )
     flat = [m for h in estimable for m in models[h]]
     e = float(est.model_error)

@@ -30,7 +30,6 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..faults.base import SensorFault
 
 
-
 @dataclass(frozen=True)
 class ErrorModel:
     """Error of one term: white-noise std, turn-on bias std, optional bias correlation time."""

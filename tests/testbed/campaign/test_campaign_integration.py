@@ -150,7 +150,9 @@ def test_report_html_renders_in_headless_chromium(reference: CampaignResult, tmp
 
     pixels = matplotlib.image.imread(shot)[..., :3]
     inked = float((pixels.min(axis=2) < 0.9).mean())
-    assert pixels.shape[:2] == (1600, 1200) and inked > 0.03, inked  # text, tables and plots, not a blank page
+    assert pixels.shape[:2] == (1600, 1200) and inked > 0.03, (
+        inked
+    )  # text, tables and plots, not a blank page
 
 
 def test_shipped_campaign_at_reduced_count(reference: CampaignResult) -> None:

@@ -89,5 +89,3 @@ def test_an_unknown_format_and_model(tmp_path: Path, capsys: pytest.CaptureFixtu
         ]
     )
     assert code == 2 and "model file not found" in capsys.readouterr().err
-
-

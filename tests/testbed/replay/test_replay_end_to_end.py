@@ -90,12 +90,25 @@ def test_the_replay_folder_plots_again(replayed, tmp_path: Path) -> None:
 
 def test_dataset_leave_one_flight_out(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "ds"
-    assert main(["replay", "--dataset", "alfa", str(DATA), "--model", "carbonz_t28", "--out", str(out), "--json"]) == 0
+    assert (
+        main(
+            ["replay", "--dataset", "alfa", str(DATA), "--model", "carbonz_t28", "--out", str(out), "--json"]
+        )
+        == 0
+    )
     res = json.loads(capsys.readouterr().out)
     assert res == json.loads((out / "alfa_evaluation.json").read_text())
     rows = {r["flight"]: r for r in res["rows"]}
     assert set(rows) == {ENGINE, *NO_FAILURE}
-    keys = {"flight", "failure", "onset_s", "detected", "detection_time_s", "detection_delay_s", "false_alarms"}
+    keys = {
+        "flight",
+        "failure",
+        "onset_s",
+        "detected",
+        "detection_time_s",
+        "detection_delay_s",
+        "false_alarms",
+    }
     assert all(keys <= set(r) for r in rows.values())
     engine = rows[ENGINE]
     assert engine["failure"] == "engine" and engine["onset_s"] == pytest.approx(50.0, abs=0.06)

@@ -149,7 +149,9 @@ def test_fault_free_flights_raise_no_validity_alarm(unit: tuple[Scenario, FdiUni
         v = validity_alarms(flight, onset=None)
         assert len(v.channels) == 22 and v.alarms == (), [(a.kind, a.channel) for a in v.alarms]
         # nothing marked: the unit reads the log's channels unchanged
-        assert all(np.array_equal(flight.signals[var], log[fdi.binding.mapping[var]]) for var in flight.signals)
+        assert all(
+            np.array_equal(flight.signals[var], log[fdi.binding.mapping[var]]) for var in flight.signals
+        )
     result = _scored(unit, None)
     assert result.detection is not None and result.detection.validity == ()
     assert summary(result)["validity"] == []
