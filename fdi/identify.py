@@ -34,7 +34,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -311,6 +311,7 @@ def identify(
     segment_biases: Mapping[str, float] | None = None,
     step: float = 1e-3,
     outlier: float = 3.0,
+    solver: Literal["lm", "scipy"] = "lm",
     progress: Callable[[str], None] | None = None,
 ) -> Identification:
     """Identify the parameters of a residual bank on fault-free segments (module docstring).
@@ -355,6 +356,14 @@ def identify(
         A segment on which some residual's RMS after the fit exceeds this many times its
         median over the other segments (of the same kind, fit or held out) is named in the
         notes: fault-free segments fit alike, a fault in one does not.
+    solver
+        ``lm``: the Levenberg-Marquardt below, which reuses its finite-difference Jacobian
+        while the steps improve (a Jacobian costs one bank run per parameter);
+        ``scipy``: :func:`scipy.optimize.least_squares` (trust region reflective) with the
+        same Jacobian, recomputed at every iteration. Measured on the prop_blade unit, two
+        50 s flights, in one run (``tests/benchmarks/bench_identify.py``, 2 cores): ``lm``
+        235 bank runs, ``scipy`` 1571 (6.7 times, 4.3 times the wall time) for a cost within
+        13 %, so the hand-written one stays the default.
 
     Raises
     ------
@@ -363,6 +372,8 @@ def identify(
     """
     if not fit:
         raise AnalysisError("identification needs at least one fit segment")
+    if solver not in ("lm", "scipy"):
+        raise AnalysisError(f"unknown solver '{solver}'{did_you_mean(str(solver), ['lm', 'scipy'])}")
     params0 = dict(bank.parameters)
     for p in prior_std:
         if p not in params0:
@@ -423,12 +434,43 @@ def identify(
             J[:, j] = (prob.vector(res) - e) / step
         return J
 
+    def solve_scipy(
+        z: np.ndarray, J: np.ndarray, active: np.ndarray, stage: str
+    ) -> tuple[np.ndarray, np.ndarray, int]:
+        """:func:`scipy.optimize.least_squares` on the active parameters (``solver="scipy"``)."""
+        from scipy.optimize import least_squares
+
+        idx = np.flatnonzero(active)
+
+        def full(za: np.ndarray) -> np.ndarray:
+            zz = z.copy()
+            zz[idx] = za
+            return zz
+
+        def fun(za: np.ndarray) -> np.ndarray:
+            e, _ = objective(full(za), active)
+            return np.concatenate((e, za))
+
+        def jac(za: np.ndarray) -> np.ndarray:
+            zz = full(za)
+            e, _ = objective(zz, active)
+            return np.vstack((jacobian(zz, e, active)[:, idx], np.eye(len(idx))))
+
+        out = least_squares(fun, z[idx], jac=jac, method="trf", max_nfev=max(2, iterations))
+        zz = full(out.x)
+        e, cost = objective(zz, active)
+        if progress:
+            progress(f"identification ({stage}): scipy least_squares, {out.nfev} steps, cost {cost:.6g}")
+        return zz, jacobian(zz, e, everything), int(out.nfev)
+
     def solve(
         z: np.ndarray, J: np.ndarray, active: np.ndarray, stage: str
     ) -> tuple[np.ndarray, np.ndarray, int]:
         """Levenberg-Marquardt on the active parameters, accepted on the true cost. The
         Jacobian is reused while steps keep improving (parameters off by a few per cent make
         the residuals nearly linear in them) and recomputed when they stall."""
+        if solver == "scipy":
+            return solve_scipy(z, J, active, stage)
         e, cost = objective(z, active)
         lam = 1e-3
         its = 0

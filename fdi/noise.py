@@ -120,20 +120,24 @@ def _autocovariance(segments: Sequence[np.ndarray], mean: float, lags: int) -> t
     return acc / max(n, 1), n
 
 
-def _levinson(r: np.ndarray, order: int) -> tuple[list[np.ndarray], list[float]]:
-    """Levinson-Durbin: the AR(p) coefficients and innovation variances for p = 0..order."""
+def _yule_walker(r: np.ndarray, order: int) -> tuple[list[np.ndarray], list[float]]:
+    """The Yule-Walker AR(p) coefficients and innovation variances for p = 0..order, each from
+    its Toeplitz system (:func:`scipy.linalg.solve_toeplitz`, Levinson's recursion); stops at
+    the first order whose innovation variance is not positive."""
+    from scipy.linalg import solve_toeplitz
+
     coefs = [np.zeros(0)]
     variances = [float(r[0])]
-    a = np.zeros(0)
-    v = float(r[0])
     for p in range(1, order + 1):
-        if v <= 0:
+        try:
+            a = np.asarray(solve_toeplitz(r[:p], r[1 : p + 1]), dtype=float)
+        except np.linalg.LinAlgError:  # a singular system: the series is exactly predictable
             break
-        k = (r[p] - float(a @ r[p - 1 : 0 : -1])) / v if p > 1 else r[1] / v
-        a = np.concatenate((a - k * a[::-1], [k]))
-        v = v * (1.0 - k * k)
-        coefs.append(a.copy())
-        variances.append(float(v))
+        v = float(r[0] - a @ r[1 : p + 1])
+        if not v > 0:
+            break
+        coefs.append(a)
+        variances.append(v)
     return coefs, variances
 
 
@@ -169,7 +173,7 @@ def fit_ar(
     r, n = _autocovariance(segments, mean, top)
     if not r[0] > 0:
         raise SolverError("an AR fit needs a series that varies (its variance is zero)")
-    coefs, variances = _levinson(r, top)
+    coefs, variances = _yule_walker(r, top)
     if order is not None:
         p = min(order, len(coefs) - 1)
     else:

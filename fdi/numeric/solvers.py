@@ -63,33 +63,23 @@ def _damped_least_squares(
     tol: float,
     max_iter: int = 200,
 ) -> tuple[np.ndarray, bool]:
-    lam = 1e-3
+    """Levenberg-Marquardt (:func:`scipy.optimize.least_squares`, MINPACK's ``lm``) from ``x``;
+    converged when the squared residual is below ``1e-16 (1 + |x|^2)``. (The C kernel runs its
+    own damped least squares; both only ever accept a root, so they agree where it exists.)"""
+    from scipy.optimize import least_squares
+
     with np.errstate(all="ignore"):
         fx = f(x)
-        if not np.all(np.isfinite(fx)):
+        if not np.all(np.isfinite(fx)) or not np.all(np.isfinite(jac(x))):
             return x, False
-        cost = float(fx @ fx)
-        n = len(x)
-        for _ in range(max_iter):
-            j = jac(x)
-            if not np.all(np.isfinite(j)):
-                return x, False
-            a = j.T @ j + lam * np.eye(n)
-            try:
-                dx = np.linalg.solve(a, -j.T @ fx)
-            except np.linalg.LinAlgError:
-                lam *= 10.0
-                continue
-            xn = x + dx
-            fn = f(xn)
-            cn = float(fn @ fn) if np.all(np.isfinite(fn)) else np.inf
-            if cn < cost:
-                x, fx, cost = xn, fn, cn
-                lam = max(lam / 3.0, 1e-12)
-                if np.all(np.abs(dx) <= tol * (1.0 + np.abs(x))) or cost < 1e-24:
-                    return x, cost < 1e-16 * (1.0 + float(x @ x))
-            else:
-                lam *= 4.0
-                if lam > 1e12:
-                    break
-    return x, cost < 1e-16 * (1.0 + float(x @ x))
+        try:
+            out = least_squares(
+                f, x, jac=jac, method="lm", xtol=tol, ftol=1e-15, gtol=1e-15, max_nfev=max_iter
+            )
+        except (ValueError, np.linalg.LinAlgError):  # a non-finite value met on the way
+            return x, False
+        xs = np.asarray(out.x, dtype=float)
+        fs = f(xs)
+        if not np.all(np.isfinite(fs)):
+            return x, False
+        return xs, float(fs @ fs) < 1e-16 * (1.0 + float(xs @ xs))

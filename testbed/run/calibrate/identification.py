@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
@@ -53,6 +53,7 @@ class IdentifySpec:
     residuals: tuple[str, ...] | None = None
     smallest: tuple[str, ...] = ()
     bounded: bool = False
+    solver: Literal["lm", "scipy"] = "lm"  #: fdi.identify's solver
 
 
 def scenario_spec(unit: FdiUnit, scenario: Scenario, cfg: Identify) -> IdentifySpec:
@@ -153,6 +154,7 @@ def identify_unit(
             max_shift=spec.max_shift,
             residuals=chosen,
             segment_biases={b.variable: b.std for b in unit.biases},
+            solver=spec.solver,
             progress=progress,
         )
     values = {p: e.estimate for p, e in out.estimates.items() if e.informed}
