@@ -106,3 +106,56 @@ def resource_path(reference: str) -> Path:
     if not path.is_file():
         raise ModelError(f"{reference!r}: no such file ({path})")
     return path
+
+
+# --------------------------------------------------------------------------- checked caches
+
+
+def kernel_cache_dir() -> Path:
+    """Where compiled kernels are cached: ``$FDI_CACHE_DIR``, else ``~/.cache/fdi-testbed/kernels``."""
+    import os
+
+    root = os.environ.get("FDI_CACHE_DIR")
+    return Path(root) if root else Path.home() / ".cache" / "fdi-testbed" / "kernels"
+
+
+def file_digest(path: Path) -> tuple[int, str]:
+    """(size in bytes, SHA-256) of a file."""
+    import hashlib
+
+    data = Path(path).read_bytes()
+    return len(data), hashlib.sha256(data).hexdigest()
+
+
+def record_file(path: Path) -> None:
+    """Write ``<path>.json``: the size and SHA-256 a cached binary must still have to be loaded."""
+    import json
+    import os
+
+    size, sha = file_digest(path)
+    rec = Path(f"{path}.json")
+    tmp = rec.with_name(f".{rec.name}.tmp{os.getpid()}")
+    tmp.write_text(json.dumps({"size": size, "sha256": sha}), encoding="utf-8")
+    os.replace(tmp, rec)
+
+
+def check_recorded(path: Path) -> str | None:
+    """Why the cached binary ``path`` must not be loaded (missing, no record, truncated or
+    altered since :func:`record_file`), or None when it matches its record. Loading a damaged
+    shared object can end the process with SIGBUS, so it is checked before ``dlopen``."""
+    import json
+
+    p = Path(path)
+    if not p.is_file():
+        return f"{p.name} is missing"
+    try:
+        rec = json.loads(Path(f"{p}.json").read_text(encoding="utf-8"))
+        size, sha = int(rec["size"]), str(rec["sha256"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return f"{p.name} has no readable record of its size and SHA-256"
+    got = file_digest(p)
+    if got[0] != size:
+        return f"{p.name} has {got[0]} bytes, {size} were recorded"
+    if got[1] != sha:
+        return f"{p.name} does not match its recorded SHA-256"
+    return None

@@ -5,7 +5,9 @@ same classes, parts, forced-set cuts and matchings), so it yields the same circu
 same order; only the data structures differ (bitsets of 64-bit words, an explicit stack that
 can stop after any node and resume). It is compiled with the C compiler on PATH, like the
 residual bank (:mod:`fdi.numeric.cback`), into ``$FDI_CACHE_DIR`` (default
-``~/.cache/fdi-testbed/kernels``), keyed by a hash of the source, the flags and the compiler.
+``~/.cache/fdi-testbed/kernels``), keyed by a hash of the source, the flags and the compiler,
+with a record of its size and SHA-256 beside it: a truncated or altered file is rebuilt, never
+loaded (``dlopen`` of a damaged file can end the process with SIGBUS).
 
 Without a compiler (or with ``FDI_NO_CC`` set) :func:`available` is False and every caller
 falls back to the Python reference search, which gives the same sets, only slower;
@@ -19,12 +21,14 @@ import hashlib
 import os
 import shutil
 import subprocess
+import sys
 import tempfile
 from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 import numpy as np
 
+from ..resources import check_recorded, kernel_cache_dir, record_file
 from .mtes import CircuitSearch
 
 CFLAGS = ("-O2", "-fPIC", "-shared", "-std=gnu11")
@@ -48,8 +52,7 @@ _intp = ctypes.POINTER(ctypes.c_int)
 
 
 def _cache_dir() -> Path:
-    root = os.environ.get("FDI_CACHE_DIR")
-    return Path(root) if root else Path.home() / ".cache" / "fdi-testbed" / "kernels"
+    return kernel_cache_dir()
 
 
 def _variant(words: int) -> int:
@@ -69,6 +72,10 @@ def _compile(variant: int) -> tuple[ctypes.CDLL | None, str]:
     d = _cache_dir()
     so = d / f"mso_core_{key}.so"
     try:
+        problem = check_recorded(so) if so.exists() else None
+        if problem is not None:  # never dlopen a damaged file (SIGBUS): rebuild it
+            print(f"fdi: MSO core cache {problem}; rebuilding", file=sys.stderr)
+            so.unlink()
         if not so.exists():
             d.mkdir(parents=True, exist_ok=True)
             with tempfile.TemporaryDirectory(dir=d) as tmp:
@@ -80,6 +87,7 @@ def _compile(variant: int) -> tuple[ctypes.CDLL | None, str]:
                     err = proc.stderr.strip()[-300:]
                     return None, f"the MSO core did not compile ({err}); the Python reference search is used"
                 os.replace(out, so)
+                record_file(so)
         lib = ctypes.CDLL(str(so))
     except OSError as exc:
         return None, f"the MSO core could not be built or loaded ({exc}); the Python reference search is used"

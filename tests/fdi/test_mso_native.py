@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from hypothesis import HealthCheck, given, settings
@@ -67,3 +69,28 @@ def test_without_a_compiler_the_python_search_is_used() -> None:
     env = {**os.environ, "FDI_NO_CC": "1"}
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
     assert out.stdout.startswith("False 15 FDI_NO_CC is set: the Python reference search is used")
+
+
+@pytest.mark.parametrize("damage", ["truncated", "altered", "no record"])
+def test_a_damaged_core_in_the_cache_is_rebuilt_not_loaded(tmp_path, damage: str) -> None:
+    """Regression (issue 28): a truncated ``mso_core_*.so`` ended every later call with SIGBUS."""
+    env = {**os.environ, "FDI_CACHE_DIR": str(tmp_path)}
+    model = Path(__file__).resolve().parents[2] / "fdi" / "models" / "examples" / "dc_motor.yaml"
+    cli = [sys.executable, "-m", "testbed.cli", "analyze", str(model), "--json"]
+    first = subprocess.run(cli, env=env, capture_output=True, text=True, timeout=300)
+    assert first.returncode == 0, first.stderr
+    (so,) = tmp_path.glob("mso_core_*.so")
+    data = so.read_bytes()
+    if damage == "truncated":
+        so.write_bytes(data[:4096])
+    elif damage == "altered":
+        so.write_bytes(data[:-16] + bytes(16))
+    else:
+        so.with_name(so.name + ".json").unlink()
+    again = subprocess.run(cli, env=env, capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr  # not -7 (SIGBUS), not a traceback
+    assert "MSO core cache" in again.stderr and "rebuilding" in again.stderr
+    assert so.read_bytes() == data  # the same core, compiled again
+    timed = ("timings_s", "mso_count_seconds")
+    answer = [{k: v for k, v in json.loads(p.stdout).items() if k not in timed} for p in (first, again)]
+    assert answer[0] == answer[1]  # and the same answer
