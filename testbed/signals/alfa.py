@@ -195,12 +195,14 @@ def _topics20(path: Path, df, fmt_name: str, time_column: str, unit: str) -> Raw
     df, merged = _merge_copies(path, df)
     t, start = time_seconds(path, df[time_column].to_numpy(), unit, time_column)
     groups: dict[str, list[str]] = {}
+    text: dict[str, tuple[int, str]] = {}
     for c in df.columns:
         if c == time_column:
             continue
         try:
             df[c] = df[c].astype(float)
         except (ValueError, TypeError):
+            text[str(c)] = _first_text(df[c].to_numpy())
             continue
         groups.setdefault(_topic(str(c)), []).append(str(c))
     streams: dict[str, Stream] = {}
@@ -218,7 +220,17 @@ def _topics20(path: Path, df, fmt_name: str, time_column: str, unit: str) -> Raw
     streams["field.orientation.w"] = Stream("field.orientation.w", imu.time, w, "imu")
     _add_attitude(streams, imu.time, np.column_stack([vec, w]), "imu")
     notes = [f"merged {len(merged)} duplicated columns (topic-suffixed copies)"] if merged else []
-    return RawLog(path, fmt_name, start, streams, len(t), t, True, tuple(notes))
+    return RawLog(path, fmt_name, start, streams, len(t), t, True, tuple(notes), text=text)
+
+
+def _first_text(col: np.ndarray) -> tuple[int, str]:
+    """(row, cell) of a column's first cell that is not a number (row 1: the first data row)."""
+    for k, cell in enumerate(col):
+        try:
+            float(cell)
+        except (ValueError, TypeError):
+            return k + 1, str(cell)[:40]
+    return 0, ""
 
 
 def _add_attitude(streams: dict[str, Stream], time: np.ndarray, quat: np.ndarray, topic: str) -> None:
@@ -265,6 +277,8 @@ def read_alfa(path: Path, fmt_name: str, time_column: str, unit: str) -> RawLog:
         df = pd.read_csv(path, low_memory=False)
     except pd.errors.EmptyDataError:
         raise ScenarioError(f"{path}: the log is empty") from None
+    except (pd.errors.ParserError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"{path}: not a readable CSV file: {str(exc).splitlines()[0]}") from None
     if len(df) == 0:
         raise ScenarioError(f"{path}: the log is empty (no rows)")
     kind = shape(tuple(str(c) for c in df.columns))

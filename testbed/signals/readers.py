@@ -30,23 +30,26 @@ import numpy as np
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
 
-from .alfa import read_alfa
+from .alfa import _first_text, read_alfa
 from .streams import RawLog, Stream, time_seconds
 
 
 def table_streams(
     path: Path, t: np.ndarray, columns: Mapping[str, np.ndarray], topics: Mapping[str, str] | None = None
-) -> dict[str, Stream]:
-    """One stream per numeric column: its non-empty cells (an empty cell is no sample)."""
+) -> tuple[dict[str, Stream], dict[str, tuple[int, str]]]:
+    """(one stream per numeric column: its non-empty cells (an empty cell is no sample), and
+    the text columns with their first text cell and its row, 1 the first data row)."""
     out = {}
+    text: dict[str, tuple[int, str]] = {}
     for name, col in columns.items():
         try:
             x = np.asarray(col, dtype=float)
-        except (ValueError, TypeError):
-            continue  # text columns (labels, names) are not signals
+        except (ValueError, TypeError):  # text columns (labels, names) are not signals
+            text[name] = _first_text(col)
+            continue
         keep = np.isfinite(x)
         out[name] = Stream(name, t[keep], x[keep], (topics or {}).get(name, name))
-    return out
+    return out, text
 
 
 def _frame_streams(path: Path, df, fmt_name: str, time_column: str, unit: str) -> RawLog:
@@ -59,7 +62,8 @@ def _frame_streams(path: Path, df, fmt_name: str, time_column: str, unit: str) -
         )
     t, start = time_seconds(path, df[time_column].to_numpy(), unit, time_column)
     cols = {str(c): df[c].to_numpy() for c in df.columns if c != time_column}
-    return RawLog(path, fmt_name, start, table_streams(path, t, cols), len(t), t, unit == "utc")
+    streams, text = table_streams(path, t, cols)
+    return RawLog(path, fmt_name, start, streams, len(t), t, unit == "utc", text=text)
 
 
 def read_csv(path: Path, fmt_name: str, time_column: str, unit: str) -> RawLog:

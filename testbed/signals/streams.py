@@ -49,6 +49,7 @@ class RawLog:
     grid: np.ndarray
     utc: bool = False
     notes: tuple[str, ...] = field(default_factory=tuple)
+    text: dict[str, tuple[int, str]] = field(default_factory=dict)  #: text column -> (row, first text cell)
 
     def stream(self, column: str, *, what: str = "") -> Stream:
         """The stream of ``column``.
@@ -58,6 +59,12 @@ class RawLog:
         ScenarioError
             When the log has no such column (naming ``what`` needs it).
         """
+        if column in self.text:
+            row, cell = self.text[column]
+            need = f" for {what}" if what else ""
+            raise ScenarioError(
+                f"{self.path}: column '{column}'{need} holds text, not numbers ({cell!r} at row {row})"
+            )
         if column not in self.streams:
             need = f" for {what}" if what else ""
             raise ScenarioError(

@@ -89,3 +89,25 @@ def test_an_unknown_format_and_model(tmp_path: Path, capsys: pytest.CaptureFixtu
         ]
     )
     assert code == 2 and "model file not found" in capsys.readouterr().err
+
+
+def test_a_binary_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Regression (issue 28): random bytes read as ALFA gave a 39-line UnicodeDecodeError."""
+    junk = tmp_path / "random.bin"
+    junk.write_bytes(bytes(range(256)) * 8)
+    err = _run(tmp_path, capsys, str(junk), "--format", "alfa_topics20hz", "--calibrate", str(OTHER))
+    assert f"{junk}: not a readable CSV file" in err
+
+
+def test_a_text_cell_in_a_numeric_column(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Regression (issue 28): a text cell made the column 'missing'; the error says it holds text, with the row."""
+    log = tmp_path / "text_cell.csv"
+    df = pd.read_csv(ENGINE)
+    df["field.alt_error"] = df["field.alt_error"].astype(object)
+    df.loc[7, "field.alt_error"] = "n/a?"
+    df.to_csv(log, index=False)
+    err = _run(tmp_path, capsys, str(log), "--calibrate", str(OTHER))
+    assert (
+        "column 'field.alt_error' for known variable 'eh_m'" in err
+        and "holds text, not numbers ('n/a?' at row 8)" in err
+    )

@@ -121,3 +121,29 @@ def test_cli_replay_of_simulated_logs(flown, capsys: pytest.CaptureFixture[str])
     assert main([*args[:-1], str(changed), "--out", str(out), "--quiet", "--no-plot"]) in (0, 1)
     third = json.loads((folder / "summary.json").read_text())
     assert third["calibration"]["key"] != s["calibration"]["key"]
+
+
+def test_a_log_named_dot_dot_stays_inside_out_and_a_users_latest_is_kept(
+    flown, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Regression (issue 28): ``./...csv`` (stem ``..``) wrote its result beside ``--out`` and
+    replaced the user's own file ``latest`` with a symlink."""
+    scenario, _, csv, tmp = flown
+    calib = [_csv(fly(scenario.fault_free(), seed), tmp / f"ff{seed}.csv") for seed in (101, 102)]
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "...csv").write_bytes(csv.read_bytes())
+    (work / "latest").write_text("the user's notes\n")
+    monkeypatch.chdir(work)
+    args = ["replay", "./...csv", "--model", "propulsion_airdata", "--calibrate", *map(str, calib)]
+    assert main([*args, "--out", "out", "--quiet", "--no-plot"]) in (0, 1)
+    assert sorted(p.name for p in work.iterdir()) == ["...csv", "latest", "out"]
+    assert (work / "latest").read_text() == "the user's notes\n" and not (work / "latest").is_symlink()
+    (folder,) = [p for p in (work / "out").iterdir() if not p.name.startswith(".")]
+    assert folder.name == "unnamed" and (folder / "latest" / "summary.json").is_file()
+    # our own link is replaced by the next result; a user's file there is not
+    user = folder / "latest"
+    user.unlink()
+    user.mkdir()
+    assert main([*args, "--out", "out", "--quiet", "--no-plot"]) in (0, 1)
+    assert user.is_dir() and not user.is_symlink()
