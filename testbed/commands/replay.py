@@ -113,6 +113,10 @@ def run(args: argparse.Namespace) -> int:
         if any(f.resolve() in replayed for f in files):
             raise ScenarioError(f"--calibrate: {spec} is the log being replayed; calibrate on other flights")
         cal_flights.append(load_flight(files, unit.declared, unit.units, knowns))
+    from testbed.replay.calibrate import replay_policy
+    from testbed.replay.run import check_length
+
+    check_length(flight, replay_policy(unit))  # before any calibration: a bad input costs nothing
     progress(
         f"{flight.name}: {flight.duration:.1f} s, {len(flight.logged)} channels logged, "
         f"{len(flight.missing)} not logged, failed: {', '.join(flight.failed) or 'none'}"

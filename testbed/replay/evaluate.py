@@ -45,9 +45,9 @@ from testbed.intervals import poisson_rate, wilson
 from testbed.run.results import RunResult
 from testbed.run.unit import FdiUnit
 
-from .calibrate import calibrate_replay
+from .calibrate import calibrate_replay, replay_policy
 from .flight import LoggedFlight, load_flight
-from .run import replay_flight
+from .run import check_length, replay_flight
 from .structure import what_logs_show
 
 FAILURES = ("none", "engine", "aileron", "elevator", "rudder")
@@ -239,6 +239,7 @@ def evaluate_dataset(
             progress(f"read {d.name} ({len(d.files)} file(s), {flights[d.name].duration:.0f} s)")
     structures: dict[frozenset[str], dict[str, Any]] = {}
     rows = []
+    skipped: list[dict[str, Any]] = []
     for i, d in enumerate(ds):
         cal_flights = [
             flights[o.name]
@@ -249,6 +250,13 @@ def evaluate_dataset(
                 or ("pre-failure" in calibrate_on and o.failure != "none")
             )
         ]
+        try:
+            check_length(flights[d.name], replay_policy(unit))
+        except ScenarioError as exc:  # a flight on which nothing can be scored: said, not scored
+            if progress:
+                progress(f"[{i + 1}/{len(ds)}] {d.name}: not evaluated: {exc}")
+            skipped.append({"flight": d.name, "failure": d.failure, "reason": str(exc)})
+            continue
         runnable = [n for n, why in unit.evaluable(flights[d.name]).items() if not why]
         cal = calibrate_replay(unit, cal_flights, results=results, only=runnable)
         have = frozenset(flights[d.name].logged)
@@ -281,6 +289,7 @@ def evaluate_dataset(
         "model": unit.model.name,
         "bank": unit.source,
         "rows": rows,
+        "not_evaluated": skipped,
         "summary": summarise(rows),
         "structure": [
             {

@@ -16,6 +16,8 @@ from __future__ import annotations
 import time
 from typing import Any
 
+from testbed.config import ThresholdPolicy
+from testbed.errors import ScenarioError
 from testbed.run.calibrate.calibration import Calibration
 from testbed.run.isolate.isolation import hypotheses
 from testbed.run.pipeline import score_flight
@@ -24,6 +26,25 @@ from testbed.run.unit import FdiUnit
 
 from .calibrate import replay_policy
 from .flight import LoggedFlight
+
+
+def check_length(flight: LoggedFlight, policy: ThresholdPolicy) -> None:
+    """Refuse a flight on which detection would evaluate nothing (:func:`replay_flight`)."""
+    end = float(flight.time[-1]) if len(flight.time) else 0.0
+    start = policy.live_from
+    why = (
+        f"detection starts at {start:g} s (settling {policy.settling:g} s, then a {policy.baseline:g} s tare)"
+    )
+    if end <= start:
+        raise ScenarioError(
+            f"{flight.name}: the log lasts {end:.1f} s, but {why}: nothing would be evaluated; "
+            "give a longer log"
+        )
+    if flight.onset is not None and flight.onset < start:
+        raise ScenarioError(
+            f"{flight.name}: the labelled failure starts at {flight.onset:.2f} s, before {why}: "
+            "it cannot be scored"
+        )
 
 
 def replay_flight(
@@ -35,7 +56,15 @@ def replay_flight(
     structure: dict[str, Any] | None = None,
 ) -> RunResult:
     """Score one recorded flight with a calibrated unit (module docstring); ``label`` is the
-    failure type the dataset names, ``structure`` what the flight's channels can show."""
+    failure type the dataset names, ``structure`` what the flight's channels can show.
+
+    Raises
+    ------
+    ScenarioError
+        When the log ends before detection starts (nothing would be evaluated: a replay that
+        saw nothing must not pass), or its labelled onset falls before that.
+    """
+    check_length(flight, replay_policy(unit))
     t0 = time.perf_counter()
     tuned = unit.with_parameters(cal.parameters)
     result = RunResult(

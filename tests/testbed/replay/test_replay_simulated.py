@@ -147,3 +147,23 @@ def test_a_log_named_dot_dot_stays_inside_out_and_a_users_latest_is_kept(
     user.mkdir()
     assert main([*args, "--out", "out", "--quiet", "--no-plot"]) in (0, 1)
     assert user.is_dir() and not user.is_symlink()
+
+
+def test_a_log_shorter_than_the_settling_and_tare_is_refused(
+    flown, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Regression (issue 28): a 14 s log with its rpm channel times 5 gave ``verdict: PASS``."""
+    scenario, _, csv, tmp = flown
+    calib = [_csv(fly(scenario.fault_free(), seed), tmp / f"ff{seed}.csv") for seed in (101, 102)]
+    df = pd.read_csv(csv)
+    short = df[df["time_s"] < 14.0].copy()
+    short["n_m"] *= 5.0
+    log = tmp_path / "short.csv"
+    short.to_csv(log, index=False)
+    out = tmp_path / "out"
+    args = ["replay", str(log), "--model", "propulsion_airdata", "--calibrate", *map(str, calib)]
+    assert main([*args, "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert "the log lasts 14.0 s, but detection starts at 15 s" in err and "nothing would be evaluated" in err
+    assert not out.exists()
