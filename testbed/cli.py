@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 from typing import NoReturn
 
@@ -70,17 +71,40 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help(sys.stderr)
         return 2
-    try:
-        return int(args.func(args) or 0)
-    except TestbedError as exc:
-        print(f"testbed {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print(f"testbed {args.command}: interrupted", file=sys.stderr)
-        return 130
-    except BrokenPipeError:  # the reader went away (`| head`): stop quietly
-        _silence_stdout()
-        return 0
+    with warnings.catch_warnings(record=True) as caught:
+        # numpy's RuntimeWarnings (an empty slice, an invalid division: samples the results
+        # treat as missing) are collected and summed up in one note, never printed line by
+        # line; after bad input only its one error line is printed
+        warnings.simplefilter("always", RuntimeWarning)
+        try:
+            code = int(args.func(args) or 0)
+        except TestbedError as exc:
+            print(f"testbed {args.command}: error: {exc}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            print(f"testbed {args.command}: interrupted", file=sys.stderr)
+            return 130
+        except BrokenPipeError:  # the reader went away (`| head`): stop quietly
+            _silence_stdout()
+            return 0
+    _report(args.command, caught)
+    return code
+
+
+def _report(command: str, caught: Sequence[warnings.WarningMessage]) -> None:
+    """Other warnings as Python shows them; the numerical ones in one note on stderr."""
+    numeric = [w for w in caught if issubclass(w.category, RuntimeWarning)]
+    for w in caught:
+        if w not in numeric:
+            warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+    if numeric:
+        kinds = sorted({str(w.message).split(":")[0].strip() for w in numeric})
+        shown = "; ".join(kinds[:3]) + ("; ..." if len(kinds) > 3 else "")
+        print(
+            f"testbed {command}: note: {len(numeric)} numerical warning(s) on missing or degenerate "
+            f"samples ({shown}); those samples count as missing",
+            file=sys.stderr,
+        )
 
 
 def _silence_stdout() -> None:

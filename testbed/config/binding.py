@@ -35,7 +35,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Literal
 
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
-from testbed.fields import CONFIG, Spec, check_fields
+from testbed.fields import CONFIG, Spec, check_fields, fail
 
 from .loader import build, read_document
 from .scenario import ThresholdPolicy
@@ -295,6 +295,12 @@ class LogIdentify:
     skip: Annotated[float, Spec(ge=0, unit="s")] = 0.0
     max_shift: Annotated[float, Spec(gt=0, doc="in prior standard deviations")] = 3.0
     smallest: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        for p, s in self.prior_std.items():
+            if not s >= 0:  # a standard deviation: 0 holds the parameter, never negative
+                raise fail(self, ("prior_std", p), f"must be >= 0 (a standard deviation), got {s!r}")
 
 
 @dataclass(frozen=True)

@@ -34,6 +34,12 @@ TURBULENCE_PRESETS: dict[str, tuple[float, int]] = {
 }
 
 
+#: Highest altitude a flight may start at or be commanded to [m]: the top of the ISA troposphere.
+#: The airframe, propeller and battery data are sea-level data, and a small electric UAV's
+#: ceiling is a few kilometres (JSBSim's atmosphere itself breaks near 50 km).
+CEILING = 11_000.0
+
+
 @dataclass(frozen=True)
 class InitialState:
     """Start of the warm-up: airborne, wings level, in cruise.
@@ -42,7 +48,7 @@ class InitialState:
     """
 
     __pydantic_config__ = CONFIG
-    altitude: Annotated[float, Spec(gt=0, unit="m", doc="geometric altitude above MSL")] = 100.0
+    altitude: Annotated[float, Spec(gt=0, le=CEILING, unit="m", doc="geometric altitude above MSL")] = 100.0
     airspeed: Annotated[float, Spec(ge=8.0, le=35.0, unit="m/s", doc="true airspeed")] = 15.0
     heading: Annotated[float, Spec(unit="rad")] = 0.0
     lat: Annotated[
@@ -119,7 +125,7 @@ class Command:
     __pydantic_config__ = CONFIG
     time: Annotated[float, Spec(ge=0, unit="s", doc="log time the command applies from")]
     airspeed: Annotated[float | None, Spec(ge=10.0, le=30.0, unit="m/s")] = None
-    altitude: Annotated[float | None, Spec(gt=0, unit="m", doc="geometric, above MSL")] = None
+    altitude: Annotated[float | None, Spec(gt=0, le=CEILING, unit="m", doc="geometric, above MSL")] = None
     heading: Annotated[float | None, Spec(unit="rad", doc="course over ground")] = None
 
     def __post_init__(self) -> None:
@@ -135,7 +141,7 @@ class Waypoint:
     __pydantic_config__ = CONFIG
     north: Annotated[float, Spec(unit="m")]
     east: Annotated[float, Spec(unit="m")]
-    altitude: Annotated[float | None, Spec(gt=0, unit="m")] = None
+    altitude: Annotated[float | None, Spec(gt=0, le=CEILING, unit="m")] = None
 
     def __post_init__(self) -> None:
         check_fields(self)

@@ -261,8 +261,14 @@ def calibrate_from(
             unused[n] = f"not calibrated (data from fewer than {min_flights} flights)"
     usable = [n for n in names if n not in unused]
     if not usable:
+        few = len(done) < min_flights
         raise SimulationError(
-            "calibration: no residual of the bank can be evaluated on the calibration flights"
+            f"calibration: no residual of the bank has data from {min_flights} calibration flights"
+            + (
+                f" (only {len(done)} given: a threshold from one flight is no calibration; give at least {min_flights})"
+                if few
+                else " (none can run on what they log)"
+            )
         )
     pooled: dict[str, list[np.ndarray]] = {n: [] for n in usable}
     after: dict[str, list[np.ndarray]] = {n: [] for n in usable}

@@ -173,7 +173,14 @@ def _error(text: str) -> str:
             "flight:\n  mission:\n    commands:\n      - {time: 10}\n",
             r"scenario.yaml:4: flight.mission.commands\[0\]: a mission command needs",
         ),
-        ("flight:\n  initial: {altitude: -10}\n", r"scenario.yaml:2: flight.initial.altitude: must be > 0"),
+        (
+            "flight:\n  initial: {altitude: -10}\n",
+            r"scenario.yaml:2: flight.initial.altitude: must be within \(0, 11000\]",
+        ),
+        (
+            "flight:\n  initial: {altitude: 50000}\n",
+            r"scenario.yaml:2: flight.initial.altitude: must be within \(0, 11000\], got 50000",
+        ),
         ("flight:\n  wind: {north: 20}\n", r"scenario.yaml:2: flight.wind: mean wind above 12 m/s"),
         (
             "flight:\n  raise_on_divergence: yes please\n",

@@ -111,3 +111,14 @@ def test_a_text_cell_in_a_numeric_column(tmp_path: Path, capsys: pytest.CaptureF
         "column 'field.alt_error' for known variable 'eh_m'" in err
         and "holds text, not numbers ('n/a?' at row 8)" in err
     )
+
+
+def test_a_negative_prior_std_is_refused(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """Regression (issue 28): a negative prior standard deviation was accepted silently."""
+    binding = tmp_path / "carbonz_t28.binding.yaml"
+    text = BINDING.read_text().replace("      a_0: 0.003\n", "      a_0: -0.003\n", 1)
+    assert "a_0: -0.003" in text
+    binding.write_text(text)
+    err = _run(tmp_path, capsys, str(ENGINE), "--calibrate", str(OTHER), "--binding", str(binding))
+    assert "logs.identify.prior_std.a_0: must be >= 0 (a standard deviation), got -0.003" in err
+    assert f"{binding}:" in err  # file:line
