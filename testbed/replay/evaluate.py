@@ -42,6 +42,7 @@ import numpy as np
 
 from testbed.errors import ScenarioError
 from testbed.intervals import poisson_rate, wilson
+from testbed.stamp import stamp
 from testbed.run.results import RunResult
 from testbed.run.unit import FdiUnit
 
@@ -302,4 +303,6 @@ def evaluate_dataset(
             for s in structures.values()
         ],
         "seconds": round(_time.perf_counter() - t0, 1),
+        "stamp": stamp(),
+        "policy": "sequential" if replay_policy(unit).sequential is not None else "bands",
     }
