@@ -58,7 +58,8 @@ def test_scenarios_json_lists_scenarios_and_campaigns(capsys: pytest.CaptureFixt
     assert {"prop_blade", "cruise_nominal"} <= names
     prop = next(s for s in data["scenarios"] if s["name"] == "prop_blade")
     assert prop["faults"][0]["onset_s"] == 31.5 and prop["model"] == "fixed_wing_uav"
-    assert "prop_blade_mc" in {c["name"] for c in data["campaigns"]}
+    camp = {c["name"]: c for c in data["campaigns"]}
+    assert camp["prop_blade_mc"]["runs"] == 200 and camp["prop_blade_mc"]["flight_s"] == 40.0
 
 
 def test_an_unknown_shipped_name_is_a_clear_error(capsys: pytest.CaptureFixture[str]) -> None:

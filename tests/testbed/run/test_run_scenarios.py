@@ -241,8 +241,15 @@ def test_a_diverging_run_writes_its_reason_and_exits_non_zero(
 def test_scenarios_command_lists_what_each_tests(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["scenarios"]) == 0
     out = capsys.readouterr().out
+    lines = out.splitlines()
+    assert lines[0].split() == ["name", "kind", "flight", "runs", "what", "it", "tests"]
+    rows = {line.split()[0]: line for line in lines[1:] if line.strip() and not line.startswith("run one")}
     for name in [*FAULTY, "cruise_nominal"]:
-        assert name in out
+        assert sum(line.split()[0] == name for line in lines) == 1  # one row each, the name once
+    assert rows["prop_blade"].split()[1:5] == ["scenario", "40s", "1", "propeller_damage"]
+    assert rows["cruise_nominal"].split()[1:] == ["scenario", "60s", "1", "fault-free"]
+    assert rows["prop_blade_mc"].split()[1:4] == ["campaign", "40s", "200"]  # 150 faulty + 50 fault-free
+    assert len(lines) < 40 and max(map(len, lines)) <= 120  # a table, not prose
     assert main(["scenarios", "--schema"]) == 0
     assert json.loads(capsys.readouterr().out)["title"] == "fdi-testbed scenario"
 
