@@ -13,6 +13,8 @@ import json
 import time
 from pathlib import Path
 
+from . import Output, add_json
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -52,6 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="search matchings on the model file's var_s, singular edges included",
     )
+    add_json(p, "the selection")
     p.set_defaults(func=run)
 
 
@@ -76,7 +79,7 @@ def _screening_flight(path: Path, seed: int, duration: float, model, model_file:
     return np.asarray(log.time), {k: np.asarray(log[k]) for k in log.names()}
 
 
-def _kept(path: Path, model, screen) -> list:
+def _kept(path: Path, model, screen, out: Output) -> list:
     """The generators of an existing bank that are still valid on ``model`` and pass screening."""
     from fdi.resgen.bankspec import read_bank_file, rebuild_entry
 
@@ -93,9 +96,9 @@ def _kept(path: Path, model, screen) -> list:
             if not ok:
                 dropped.append((g.name, "rejected by numerical screening"))
         kept = [g for g, ok in zip(kept, verdicts, strict=True) if ok]
-    print(f"keep: {len(kept)} generator(s) of {path} stay; {len(dropped)} dropped")
+    out.say(f"keep: {len(kept)} generator(s) of {path} stay; {len(dropped)} dropped")
     for name, why in dropped:
-        print(f"  dropped {name}: {why}")
+        out.say(f"  dropped {name}: {why}")
     return kept
 
 
@@ -106,12 +109,13 @@ def run(args: argparse.Namespace) -> int:
     from fdi.resgen.bankspec import write_bank_spec
     from fdi.resgen.selection import select_residual_generators
 
+    out = Output(args)
     model = load_model(args.model)
     edges = None if args.declared_var_s else singular_edges(model)
     if edges:
-        print(f"var_s: {len(edges)} singular edge(s) left out of the search:")
+        out.say(f"var_s: {len(edges)} singular edge(s) left out of the search:")
         for e in edges:
-            print(f"  {e.reason}")
+            out.say(f"  {e.reason}")
     search_model = model if edges is None else well_conditioned(model, edges)
     screen = None
     if not args.no_screen:
@@ -124,7 +128,7 @@ def run(args: argparse.Namespace) -> int:
 
     keep = []
     if args.keep is not None:
-        keep = _kept(args.keep, search_model, screen)
+        keep = _kept(args.keep, search_model, screen, out)
     t0 = time.perf_counter()
     sel = select_residual_generators(
         search_model, budget_s=args.budget, screen=screen, progress=True, keep=keep
@@ -136,17 +140,14 @@ def run(args: argparse.Namespace) -> int:
         else {"scenario": str(args.flight), "seed": args.seed, "duration_s": args.duration}
     )
     write_bank_spec(model, sel.selected, args.out, selection=info, excluded_edges=edges)
-    print(
+    out.say(
         f"selected {len(sel.selected)} generators of {len(sel.candidates)} candidates in {time.perf_counter() - t0:.1f} s; "
         f"isolable pairs {sel.achieved.n_isolable_pairs} of {sel.target.n_isolable_pairs} (integral causality); "
         f"wrote {args.out}"
     )
-    print(
-        json.dumps(
-            {
-                k: info[k]
-                for k in ("classes", "undetectable_by_valid_generators", "msos_rejected_by_screening")
-            }
-        )
-    )
+    counts = {
+        k: info[k] for k in ("classes", "undetectable_by_valid_generators", "msos_rejected_by_screening")
+    }
+    out.say(json.dumps(counts))
+    out.result({"model": model.name, "out": str(args.out), "selected": len(sel.selected), **info})
     return 0

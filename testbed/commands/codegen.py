@@ -13,7 +13,11 @@ bank with the unit's perturbed parameters and integrator, plus the calibrated de
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
+from typing import Any
+
+from . import Output, add_json
 
 # fdi.numeric.pyback.INTEGRATORS, spelled out so that building the parser imports no sympy
 # (tests/testbed/test_cli_imports.py checks that the two agree)
@@ -26,7 +30,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="export a residual bank as standalone C (streaming step function, libm only)",
         description="Export a model's residual bank as a self-contained C source and header.",
     )
-    p.add_argument("model", type=Path, nargs="?", help="native model file (or --scenario)")
+    p.add_argument("model", nargs="?", help="packaged model name or native model file (or --scenario)")
     p.add_argument(
         "--scenario",
         type=Path,
@@ -42,6 +46,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--integrator", choices=INTEGRATORS, default="rk4", help="integrator of the dynamic variables"
     )
     p.add_argument("--name", default="residual_bank", help="base name of the files (a C identifier)")
+    add_json(p, "what was written")
     p.set_defaults(func=run)
 
 
@@ -61,17 +66,24 @@ def run(args: argparse.Namespace) -> int:
         return _scenario(args)
     if args.model is None:
         raise ModelError("codegen needs a MODEL file or --scenario SCENARIO")
-    model = load_model(args.model)
-    bank_path = args.bank or default_bank(args.model)
+    from fdi.resources import model_path
+
+    path = model_path(args.model)  # a packaged name or a file
+    model = load_model(path)
+    bank_path = args.bank or default_bank(path)
     if args.bank is None and not bank_path.exists():
-        raise ModelError(
-            f"{args.model}: no bank file {bank_path}; pass --bank FILE (written by 'testbed bank')"
-        )
+        raise ModelError(f"{path}: no bank file {bank_path}; pass --bank FILE (written by 'testbed bank')")
     names, gens = load_bank_spec(bank_path, model)
     bank = ResidualBank(model, gens, names=names, integrator=args.integrator, backend="python")
-    out = export_c(bank, args.out, name=args.name)
-    print(f"codegen: {out.summary()}")
+    files = export_c(bank, args.out, name=args.name)
+    out = Output(args)
+    out.say(f"codegen: {files.summary()}")
+    out.result({"model": model.name, "bank": _written(files)})
     return 0
+
+
+def _written(files: Any) -> dict[str, Any]:
+    return {k: str(v) if isinstance(v, Path) else v for k, v in vars(files).items() if not k.startswith("_")}
 
 
 def _scenario(args: argparse.Namespace) -> int:
@@ -79,7 +91,7 @@ def _scenario(args: argparse.Namespace) -> int:
     from testbed.config import load_scenario
     from testbed.errors import ScenarioError
     from testbed.run.export import export_detector
-    from testbed.run.pipeline import calibration_for
+    from testbed.run.pipeline import calibration_for, unit_of
     from testbed.run.unit import scenario_unit, seed_streams
 
     if args.model is not None:
@@ -88,14 +100,31 @@ def _scenario(args: argparse.Namespace) -> int:
     policy = scenario.fdi.thresholds
     streams = seed_streams(scenario.seed, policy.calibration_flights)
     fdi = scenario_unit(scenario, seed=streams["parameters"])
-    cal = calibration_for(scenario, fdi, streams["calibration"], args.results, lambda m: print(f"  {m}"))
+    # calibration progress is progress: stderr, like every command's
+    cal = calibration_for(
+        scenario, fdi, streams["calibration"], args.results, lambda m: print(f"  {m}", file=sys.stderr)
+    )
+    fdi = unit_of(fdi, cal)  # the exported bank carries the identified parameters, when there are any
     bank = export_c(fdi.bank, args.out, name=args.name)
     det = export_detector(
         tuple(fdi.names), fdi.angle_residuals, cal, policy, scenario.truth.log_rate, args.out
     )
-    print(f"codegen: {bank.summary()}")
-    print(
+    out = Output(args)
+    out.say(f"codegen: {bank.summary()}")
+    out.say(
         f"codegen: {det.source} and {det.header}: calibrated detector of {len(det.residuals)} residuals "
         f"(buffer {det.buffer_samples} samples before detection starts at {policy.live_from:g} s)"
+    )
+    out.result(
+        {
+            "scenario": scenario.name,
+            "bank": _written(bank),
+            "detector": {
+                "source": str(det.source),
+                "header": str(det.header),
+                "residuals": list(det.residuals),
+            },
+            "calibration": cal.key,
+        }
     )
     return 0

@@ -13,6 +13,8 @@ import json
 import os
 from pathlib import Path
 
+from . import Output, add_json
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -31,6 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--valid-only", action="store_true", help="only MSOs with a realizable, integrally causal generator"
     )
+    add_json(p, "the count of MSOs in the file")
     p.set_defaults(func=run)
 
 
@@ -72,8 +75,9 @@ def run(args: argparse.Namespace) -> int:
         search.add_cut(model.rows(names))
     faults = [i for i, e in enumerate(model.equations) if e.faults] if args.faulty_only else None
     remaining = None if args.limit is None else max(0, args.limit - len(done))
+    out = Output(args)
     if done:
-        print(f"resuming: {len(done)} MSOs already in {args.out}")
+        out.say(f"resuming: {len(done)} MSOs already in {args.out}")
     found = 0
     args.out.parent.mkdir(parents=True, exist_ok=True)
     from fdi.progress import progress_bar
@@ -95,8 +99,17 @@ def run(args: argparse.Namespace) -> int:
                 bar.update(1)
     except KeyboardInterrupt:
         bar.close()
-        print(f"interrupted after {len(done) + found} MSOs; run the same command again to resume")
+        out.say(f"interrupted after {len(done) + found} MSOs; run the same command again to resume")
         return 130
     bar.close()
-    print(f"{len(done) + found} MSOs in {args.out} ({found} new)")
+    out.say(f"{len(done) + found} MSOs in {args.out} ({found} new)")
+    out.result(
+        {
+            "model": model.name,
+            "out": str(args.out),
+            "msos": len(done) + found,
+            "new": found,
+            "resumed": len(done),
+        }
+    )
     return 0

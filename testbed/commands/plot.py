@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from . import Output, add_json
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
@@ -17,12 +19,15 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--out", type=Path, default=None, metavar="FILE", help="image path (default: in the folder)"
     )
+    add_json(p, "the plot's path")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from testbed.run.plotting import plot_run
 
+    out = Output(args)
     path = plot_run(args.result, args.out)
-    print(f"plot: {path}")
+    out.say(f"plot: {path}")
+    out.result({"result": str(args.result), "plot": str(path)})
     return 0

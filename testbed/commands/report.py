@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from . import Output, add_json
+
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
@@ -16,14 +18,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("folder", type=Path, help="campaign folder")
     p.add_argument("--no-plots", action="store_true", help="summary.json only")
+    add_json(p, "the campaign's summary.json")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     from testbed.campaign import format_summary, rebuild
 
+    out = Output(args)
     summary = rebuild(args.folder, report=not args.no_plots)
-    print(format_summary(summary))
+    out.say(format_summary(summary))
     if not args.no_plots:
-        print(f"report: {args.folder / 'report.md'}")
+        out.say(f"report: {args.folder / 'report.md'}")
+    out.result(summary)
     return 0

@@ -101,6 +101,10 @@ def run(args: argparse.Namespace) -> int:
 
     shipped = args.dir is None
     folder = scenario_dir() if shipped else args.dir
+    if not shipped and not Path(folder).is_dir():
+        from testbed.errors import ScenarioError
+
+        raise ScenarioError(f"--dir: {folder}: no such folder")
     entries = [_scenario_entry(f) for f in sorted(folder.glob("*.yaml"))]
     campaigns = [_campaign_entry(f) for f in sorted(campaign_dir().glob("*.yaml"))] if shipped else []
     if args.json:
