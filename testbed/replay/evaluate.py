@@ -42,9 +42,9 @@ import numpy as np
 
 from testbed.errors import ScenarioError
 from testbed.intervals import poisson_rate, wilson
-from testbed.stamp import stamp
 from testbed.run.results import RunResult
 from testbed.run.unit import FdiUnit
+from testbed.stamp import stamp
 
 from .calibrate import calibrate_replay, replay_policy
 from .flight import LoggedFlight, load_flight
