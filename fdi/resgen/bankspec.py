@@ -23,7 +23,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from ..errors import ModelError
+from ..errors import ModelError, did_you_mean
 from ..model.conditioning import SingularEdge, singular_edges, well_conditioned
 from ..model.structural import StructuralModel
 from .generator import ResidualGenerator, residual_generator
@@ -123,8 +123,32 @@ def rebuild_entry(model: StructuralModel, entry: dict[str, Any]) -> tuple[Residu
     return g, ""
 
 
+def bank_path(value: str | Path) -> Path:
+    """``fixed_wing_uav`` -> the packaged model's shipped bank file; anything else is a path.
+
+    Raises
+    ------
+    ModelError
+        For a bare name that names no packaged model (with a did-you-mean hint).
+    """
+    from ..resources import is_bare_name, models_dir, packaged_models
+
+    text = str(value)
+    if not is_bare_name(text) or Path(text).is_file():
+        return Path(value)
+    path = models_dir() / f"{text}.bank.json"
+    if not path.is_file():
+        known = packaged_models()
+        raise ModelError(
+            f"no packaged bank '{text}'{did_you_mean(text, known)} (packaged models: {', '.join(known)}; "
+            "or give a file path)"
+        )
+    return path
+
+
 def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str], list[ResidualGenerator]]:
-    """Read a bank file and rebuild its generators on ``model``.
+    """Read a bank file (a path, or a packaged model's name for its shipped bank) and rebuild
+    its generators on ``model``.
 
     Returns
     -------
@@ -137,7 +161,7 @@ def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str],
     ModelError
         For a malformed file, unknown equations, or a generator without a valid matching.
     """
-    p = Path(path)
+    p = bank_path(path)
     data = read_bank_file(p)
     var_s = data.get("var_s", "declared")
     if var_s not in ("declared", "well-conditioned"):
