@@ -5,8 +5,14 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from fdi.model import StructuralModel, load_model
+
+# Hypothesis's default 200 ms deadline per example makes a test's answer depend on the
+# machine's load; the examples' size is bounded by the strategies instead.
+settings.register_profile("testbed", deadline=None)
+settings.load_profile("testbed")
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "fdi" / "models" / "examples"

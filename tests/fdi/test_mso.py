@@ -94,11 +94,19 @@ def test_faulty_only_and_limits(dc_motor) -> None:
 
 
 def test_mtes_textbook(dc_motor) -> None:
-    # MTES: minimal fault supports. In the DC motor every fault pair can be decoupled except
-    # via the three MSOs; each MTES here is an MSO (single fault class left).
+    # MTES: the test equation supports of minimal fault sets. In the DC motor (faults e1, e5,
+    # e6, e7) each MTES has redundancy one, so each is one of its three MSOs, and every MSO
+    # holds a fault: the MTES are exactly the MSOs, worked out by hand (issue 28: the old
+    # check, got <= msos | got, always held). The Fault Diagnosis Toolbox agrees
+    # (tests/fdi/test_fdt_oracle.py, test_our_textbook_models_match_fdt).
     got = set(mtes_sets(dc_motor))
-    assert got and all(redundancy(dc_motor, s) >= 1 for s in got)
-    assert got <= msos(dc_motor) | got
+    by_hand = {
+        frozenset({"d_I", "d_w", "e1", "e3", "e5", "e7"}),
+        frozenset({"d_I", "e1", "e5", "e6"}),
+        frozenset({"d_w", "e3", "e6", "e7"}),
+    }
+    assert {frozenset(s) for s in got} == by_hand == {frozenset(s) for s in msos(dc_motor)}
+    assert all(redundancy(dc_motor, s) == 1 for s in got)
 
 
 def test_count_estimate_is_labelled() -> None:

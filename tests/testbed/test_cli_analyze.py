@@ -41,10 +41,20 @@ def test_json_report_keys(capsys) -> None:
 
 
 def test_causality_option_changes_the_answer(capsys) -> None:
-    # With integral causality, e1 of the PD mass needs dv only from differentiating v.
-    main(["analyze", str(EX / "pd_mass.yaml"), "--json", "--causality", "int"])
-    data = json.loads(capsys.readouterr().out)
-    assert data["causality"] == "int"
+    """The three-tank system isolates fewer fault pairs when its derivatives must be integrated
+    (int) or differentiated (der) than in mixed causality; the CLI passes the option through to
+    the analysis (issue 28: the old test only checked that "int" was echoed)."""
+    from fdi import isolability, load_model
+
+    model = load_model(EX / "three_tank.yaml")
+    pairs = {}
+    for c in ("mixed", "int", "der"):
+        assert main(["analyze", str(EX / "three_tank.yaml"), "--json", "--causality", c]) == 0
+        data = json.loads(capsys.readouterr().out)
+        assert data["causality"] == c
+        assert data["isolable_pairs"] == isolability(model, causality=c).n_isolable_pairs
+        pairs[c] = data["isolable_pairs"]
+    assert pairs["mixed"] > pairs["int"] > pairs["der"]  # 24, 19, 14 (the Toolbox's too)
 
 
 def test_readable_report_and_plots(tmp_path: Path) -> None:

@@ -23,10 +23,14 @@ def test_results_in_completion_order_cover_every_task(engine: ProcessEngine) -> 
 
 def test_workers_are_reused_across_maps(engine: ProcessEngine) -> None:
     first = set(dict(engine.imap(pid, (), [(x,) for x in range(8)])).values())
+    pool = engine._pool
+    assert pool is not None
+    workers = set(pool._processes)  # the pool's worker processes (pid -> process)
     second = set(dict(engine.imap(pid, (), [(x,) for x in range(8)])).values())
-    # the same (at most two) processes serve both maps; which of them takes a task depends on
-    # the machine's load, so the two sets need not be equal
-    assert len(first | second) <= 2
+    # the same pool and the same two processes serve both maps (a new pool per map would
+    # spawn new processes, with new pids); which of them takes a task depends on the load
+    assert engine._pool is pool and set(pool._processes) == workers and len(workers) == 2
+    assert first | second <= workers
 
 
 def test_a_dying_worker_crashes_only_its_own_task() -> None:

@@ -51,12 +51,15 @@ def test_a_scored_run(campaign, calibration: Calibration) -> None:
     out = run_one(campaign, (calibration,), "faulty", 0)
     r = out.row
     assert r.status == "ok" and r.family == "propeller_damage:propeller" and r.magnitude == 0.4
-    assert r.detected is not None and r.flown_s == pytest.approx(40.0)
+    assert r.flown_s == pytest.approx(40.0)
     assert r.exposure_s == pytest.approx(25.0 - campaign.base.fdi.thresholds.live_from)
+    # 40 % blade damage is detected (every such run of the shipped campaigns is) within 2 s,
+    # and the injected component is among the candidates
+    assert r.detected is True and 25.0 <= r.detection_time_s < 27.0
+    assert "propeller" in r.candidates
     # multiplier 1 reproduces the pipeline's false-alarm and detection verdicts
     assert (r.critical_pre > 1.0) == (r.false_alarms > 0)
-    if r.detected:
-        assert r.critical_post > 1.0 and r.detection_time_s >= 25.0
+    assert r.critical_post > 1.0
     assert set(r.critical_pre_residuals) == set(r.critical_post_residuals) == set(calibration.residuals)
     assert r.critical_pre == max(r.critical_pre_residuals.values())
     assert {"flight", "scoring", "total"} <= set(out.timing)

@@ -89,9 +89,15 @@ def test_cli_replay_of_simulated_logs(flown, capsys: pytest.CaptureFixture[str])
             "--no-plot",
         ]
     )
-    assert code in (0, 1)
     folder = out / "flight" / "latest"
     s = json.loads((folder / "summary.json").read_text())
+    # the CSV has no fault label, so the replay expects silence; the 40 % blade damage from
+    # 18 s raises the rpm residuals within half a second: a finding, exit 1 (issue 28: the old
+    # check accepted 0 or 1)
+    assert code == 1 and s["onset_s"] is None and not s["verdict"]["pass"]
+    first = min(a["first_alarm_s"] for a in s["alarms"])
+    assert 18.0 <= first < 18.5, first
+    assert {a["residual_equation"] for a in s["alarms"]} == {"y_rpm"}
     assert s["status"] == "ok" and s["calibration"]["flights"] == 2
     assert (folder / "timeseries.parquet").is_file()
     ts = pd.read_parquet(folder / "timeseries.parquet")
@@ -118,7 +124,7 @@ def test_cli_replay_of_simulated_logs(flown, capsys: pytest.CaptureFixture[str])
     df.iloc[len(df) // 2, 1] += 1e-3
     changed = tmp / "ff102_changed.csv"
     df.to_csv(changed, index=False)
-    assert main([*args[:-1], str(changed), "--out", str(out), "--quiet", "--no-plot"]) in (0, 1)
+    assert main([*args[:-1], str(changed), "--out", str(out), "--quiet", "--no-plot"]) == 1
     third = json.loads((folder / "summary.json").read_text())
     assert third["calibration"]["key"] != s["calibration"]["key"]
 
@@ -136,7 +142,7 @@ def test_a_log_named_dot_dot_stays_inside_out_and_a_users_latest_is_kept(
     (work / "latest").write_text("the user's notes\n")
     monkeypatch.chdir(work)
     args = ["replay", "./...csv", "--model", "propulsion_airdata", "--calibrate", *map(str, calib)]
-    assert main([*args, "--out", "out", "--quiet", "--no-plot"]) in (0, 1)
+    assert main([*args, "--out", "out", "--quiet", "--no-plot"]) == 1
     assert sorted(p.name for p in work.iterdir()) == ["...csv", "latest", "out"]
     assert (work / "latest").read_text() == "the user's notes\n" and not (work / "latest").is_symlink()
     (folder,) = [p for p in (work / "out").iterdir() if not p.name.startswith(".")]
@@ -145,7 +151,7 @@ def test_a_log_named_dot_dot_stays_inside_out_and_a_users_latest_is_kept(
     user = folder / "latest"
     user.unlink()
     user.mkdir()
-    assert main([*args, "--out", "out", "--quiet", "--no-plot"]) in (0, 1)
+    assert main([*args, "--out", "out", "--quiet", "--no-plot"]) == 1
     assert user.is_dir() and not user.is_symlink()
 
 

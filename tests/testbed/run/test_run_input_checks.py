@@ -80,11 +80,23 @@ def test_a_broken_link_as_results_root(
     assert "is a broken link" in _refused(tmp_path, capsys, out=tmp_path / "link")
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root may write into a read-only folder")
-def test_a_read_only_results_root(tmp_path: Path, no_setup: None, capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_read_only_results_root(
+    tmp_path: Path, no_setup: None, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
     out = tmp_path / "ro"
     out.mkdir(mode=0o500)
-    assert "is not writable" in _refused(tmp_path, capsys, out=out / "results")
+    if os.geteuid() == 0:
+        # root may write into a 0500 folder, so the kernel's answer for a user who may not is
+        # given here (CI runs as root: issue 28, the test used to be skipped there)
+        real = os.access
+
+        def access(path, mode, *args, **kwargs):
+            if Path(path) == out and mode & os.W_OK:
+                return False
+            return real(path, mode, *args, **kwargs)
+
+        monkeypatch.setattr(os, "access", access)
+    assert f"{out} is not writable" in _refused(tmp_path, capsys, out=out / "results")
 
 
 def test_a_bad_model_file(tmp_path: Path, no_setup: None, capsys: pytest.CaptureFixture[str]) -> None:

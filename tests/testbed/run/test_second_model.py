@@ -61,5 +61,13 @@ def test_its_campaign_runs_at_a_reduced_count(tmp_path: Path) -> None:
         "motor_resistance:motor",
         "sensor_bias:I_mot_m",
     }
-    assert any(r.detected for r in faulty)
+    # every fault of these four (blade damage of 39-45 %, current-sensor biases of 2.6-2.9 A)
+    # is detected within a second, without a false alarm, with the injected component among
+    # the candidates; the two fault-free runs stay silent (issue 28: the old check was any())
+    for r in faulty:
+        assert r.detected is True and r.detection_delay_s < 1.0 and r.false_alarms == 0, r.run_id
+        component = r.family.split(":")[1]
+        want = "propeller" if component == "propeller" else f"sensor:{component}"
+        assert want in r.candidates, (r.run_id, r.candidates)
+    assert all(r.false_alarms == 0 for r in result.rows if not r.faulty)
     assert result.summary["detection"], result.summary

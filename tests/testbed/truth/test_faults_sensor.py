@@ -47,13 +47,29 @@ def test_stuck_at_last_value_and_at_magnitude() -> None:
 def test_stuck_intermittent_releases() -> None:
     out = apply("sensor_stuck", None, Profile("intermittent", period=2.0, duty=0.5))
     on = Profile("intermittent", period=2.0, duty=0.5).active(t, 5.0)
-    assert np.array_equal(out[~on], y[~on])
+    assert on.any() and (~on[t >= 5]).any()  # both phases occur after the onset
+    assert np.array_equal(out[~on], y[~on])  # released: the healthy signal
+    # stuck: each active stretch holds the last sample before it, whatever the signal does
+    starts = np.flatnonzero(on & ~np.concatenate(([False], on[:-1])))
+    for k0 in starts:
+        k1 = k0 + int(np.argmin(on[k0:])) if not on[k0:].all() else len(on)
+        assert np.all(out[k0:k1] == y[k0 - 1]), (t[k0], t[k1 - 1])
+        assert np.ptp(y[k0:k1]) > 0.1  # the signal itself moved meanwhile: the hold is real
 
 
 def test_noise_increase() -> None:
-    out = apply("sensor_noise", 0.3)
-    assert np.array_equal(out[t < 5], y[t < 5])
-    assert np.std(out[t >= 5] - y[t >= 5]) == pytest.approx(0.3, rel=0.35)
+    """Added noise of 0.3: the standard deviation of many draws within 2 % (standard error of
+    a std from n samples: about 1/sqrt(2n), 0.5 % here), the mean near zero, no correlation
+    with the signal (issue 28: rel=0.35 on 50 samples could not fail)."""
+    tt = np.arange(0, 2000.0, 0.1)
+    yy = np.sin(tt)
+    f = build_fault(FaultSpec("sensor_noise", "a_m_x", 5.0, 0.3, Profile(), None))
+    out = f.apply(tt, yy, np.random.default_rng(1))
+    assert np.array_equal(out[tt < 5], yy[tt < 5])
+    d = out[tt >= 5] - yy[tt >= 5]
+    assert np.std(d) == pytest.approx(0.3, rel=0.02)
+    assert abs(np.mean(d)) < 4 * 0.3 / np.sqrt(len(d))
+    assert abs(np.corrcoef(d, yy[tt >= 5])[0, 1]) < 0.03
 
 
 def test_dropout_is_nan() -> None:

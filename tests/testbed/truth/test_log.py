@@ -84,7 +84,9 @@ def test_log_knows_config_seed_and_timings(healthy_segment: FlightLog) -> None:
     assert log.config.duration == 40.0 and log.seed == 5
     t = log.timings
     assert t.total > 0 and t.frames == round((20.0 + 40.0) / 0.005)
-    assert t.realtime_factor > 50
+    # the wall-clock speed itself is measured by tests/benchmarks/bench_truth.py, not asserted
+    # here (a time budget that changes an answer is a flaky test)
+    assert t.realtime_factor == t.sim_time / t.total and t.sim_time == pytest.approx(20.0 + 40.0)
     assert "no divergence" in log.summary()
     from testbed.truth import SENSOR_TYPES
 
