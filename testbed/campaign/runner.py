@@ -168,16 +168,19 @@ def run_campaign(
     progress: bool = True,
     report: bool = True,
     log: Log | None = None,
+    force: bool = False,
 ) -> CampaignResult:
     """Run (or resume) ``campaign`` into ``out`` (default ``results/<name>/``).
 
     ``executor`` overrides the campaign's executor setting; ``client`` runs on an existing
-    Dask client instead.
+    Dask client instead. ``force`` accepts fewer runs than the folder's stored plan (the
+    summary is then rewritten over the rows of the new plan).
 
     Raises
     ------
     CampaignError
-        The folder holds another campaign, or another process is writing to it.
+        The folder holds another campaign, a larger plan of this one (without ``force``), or
+        another process is writing to it.
     SimulationError
         Fewer than half of the calibration flights could be flown.
     KeyboardInterrupt
@@ -190,7 +193,7 @@ def run_campaign(
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
     with CampaignFolder(folder_path) as folder:
-        resumed = folder.bind(campaign, key, code)
+        resumed = folder.bind(campaign, key, code, force=force)
         planned = [run_id(g, i) for g, i in campaign.run_keys()]
         done = folder.done()
         todo = [(g, i) for g, i in campaign.run_keys() if run_id(g, i) not in done]

@@ -141,15 +141,18 @@ class CampaignFolder:
             self._lock.close()
             self._lock = None
 
-    def bind(self, campaign: Campaign, fingerprint: str, code: str) -> bool:
+    def bind(self, campaign: Campaign, fingerprint: str, code: str, *, force: bool = False) -> bool:
         """Record the campaign in the folder, or check it is the one already there.
 
-        Returns True when the folder already held this campaign (a resume).
+        Returns True when the folder already held this campaign (a resume). More runs than
+        the folder's plan extend it; fewer would rewrite its summary over fewer rows, so that
+        is refused unless ``force``.
 
         Raises
         ------
         CampaignError
-            The folder holds another campaign (other base, seeds, dispersions or code).
+            The folder holds another campaign (other base, seeds, dispersions or code), or a
+            larger plan of the same campaign whose summary would shrink (without ``force``).
         """
         path = self.path / CAMPAIGN_FILE
         old = read_json(path)
@@ -169,6 +172,8 @@ class CampaignFolder:
                 f"{self.path} holds campaign '{held.get('name') if isinstance(held, dict) else None}' with fingerprint "
                 f"{old.get('fingerprint')}, not {fingerprint}: {what}. Use another --out, or delete the folder."
             )
+        if old is not None and not force:
+            self._check_plan(old, campaign)
         write_json_atomic(
             path,
             {
@@ -181,6 +186,20 @@ class CampaignFolder:
         )
         self._fingerprint = fingerprint
         return old is not None
+
+    def _check_plan(self, old: dict[str, Any], campaign: Campaign) -> None:
+        """Refuse a plan with fewer runs than the stored one (its summary would shrink)."""
+        runs = (old.get("campaign") or {}).get("runs") or {}
+        before = (int(runs.get("faulty", 0)), int(runs.get("fault_free", 0)))
+        now = (campaign.faulty_runs, campaign.fault_free_runs)
+        if now[0] >= before[0] and now[1] >= before[1]:
+            return
+        has = " and its summary.json" if (self.path / "summary.json").is_file() else ""
+        raise CampaignError(
+            f"{self.path} holds this campaign planned with {before[0]} faulty and {before[1]} fault-free runs"
+            f"{has}; this plan has {now[0]} and {now[1]}, and would rewrite the summary over fewer rows. "
+            "Run the same counts (or more) to resume, use another --out, or pass --force"
+        )
 
     def _set_aside(self, path: Path, why: str, then: str) -> None:
         """Rename an unusable file out of the way (we hold the lock), with a note."""

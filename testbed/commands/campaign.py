@@ -55,6 +55,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--fdi-units", type=int, default=None, metavar="N", help="FDI units (default: the file's)")
     p.add_argument("--no-report", action="store_true", help="do not draw the report (summary.json only)")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="accept fewer runs than the folder's stored plan (its summary is rewritten over fewer rows)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bar or progress lines")
     p.add_argument(
         "--json", action="store_true", help="print summary.json (and the folder) instead of the text"
@@ -99,6 +104,7 @@ def run(args: argparse.Namespace) -> int:
             progress=not args.quiet,
             report=not args.no_report,
             log=log,
+            force=args.force,
         )
     except KeyboardInterrupt:
         print("testbed campaign: interrupted; run the same command again to resume", file=sys.stderr)

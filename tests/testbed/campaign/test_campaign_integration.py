@@ -336,3 +336,33 @@ def test_interrupt_kill_and_resume(reduced, reference: CampaignResult, tmp_path:
     assert sorted(p.stem for p in (out / "runs").glob("*.json")) == sorted(by_id)
     _, merged = load_rows(out)
     assert merged == reference.rows
+
+
+def test_fewer_runs_on_a_finished_folder_are_refused_unless_forced(
+    reference: CampaignResult, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Regression (issue 28): `--runs 2 --fault-free 0` on a finished folder rewrote its
+    summary.json and rows.parquet for 2 runs; the earlier summary was gone."""
+    import shutil
+
+    folder = tmp_path / "copy"
+    shutil.copytree(reference.folder, folder)
+    before = {n: (folder / n).read_bytes() for n in ("summary.json", "rows.parquet", "campaign.json")}
+    fewer = ["campaign", str(SHIPPED), "--out", str(folder), "--quiet", "--no-report", *CLI_REDUCED[4:]]
+    assert main([*fewer, "--runs", "2", "--fault-free", "0"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert (
+        len(err.splitlines()) == 1
+        and "planned with 6 faulty and 3 fault-free runs" in err
+        and "--force" in err
+    )
+    assert {n: (folder / n).read_bytes() for n in before} == before  # nothing rewritten
+    # the same plan again resumes (nothing to fly: every run is stored)
+    assert main([*fewer, "--runs", "6", "--fault-free", "3", "--json"]) == 0
+    again = json.loads(capsys.readouterr().out)["summary"]
+    assert again["runs"] == json.loads(before["summary.json"])["runs"]
+    assert again["runs"]["planned"] == {"faulty": 6, "fault_free": 3}
+    # forced: the summary is rewritten over the two rows of the smaller plan
+    assert main([*fewer, "--runs", "2", "--fault-free", "0", "--force", "--json"]) == 0
+    forced = json.loads(capsys.readouterr().out)["summary"]
+    assert forced["runs"]["planned"] == {"faulty": 2, "fault_free": 0}
