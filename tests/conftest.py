@@ -36,3 +36,16 @@ def pd_mass() -> StructuralModel:
 @pytest.fixture(scope="session")
 def pd_mass_fixed() -> StructuralModel:
     return load_model(EXAMPLES / "pd_mass_fixed.yaml")
+
+
+@pytest.fixture(scope="session")
+def shared_results(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A results root shared by the whole session, across pytest-xdist workers: calibrations
+    are cached by their content, so the tests that calibrate the same unit on the same flights
+    (the shipped prop_blade scenario, most of all) fly its calibration once, not once each."""
+    import os
+
+    base = tmp_path_factory.getbasetemp()
+    root = (base.parent if os.environ.get("PYTEST_XDIST_WORKER") else base) / "shared-results"
+    root.mkdir(parents=True, exist_ok=True)
+    return root

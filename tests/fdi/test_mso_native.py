@@ -71,15 +71,34 @@ def test_without_a_compiler_the_python_search_is_used() -> None:
     assert out.stdout.startswith("False 15 FDI_NO_CC is set: the Python reference search is used")
 
 
-@pytest.mark.parametrize("damage", ["truncated", "altered", "no record"])
-def test_a_damaged_core_in_the_cache_is_rebuilt_not_loaded(tmp_path, damage: str) -> None:
-    """Regression (issue 28): a truncated ``mso_core_*.so`` ended every later call with SIGBUS."""
-    env = {**os.environ, "FDI_CACHE_DIR": str(tmp_path)}
-    model = Path(__file__).resolve().parents[2] / "fdi" / "models" / "examples" / "dc_motor.yaml"
-    cli = [sys.executable, "-m", "testbed.cli", "analyze", str(model), "--json"]
-    first = subprocess.run(cli, env=env, capture_output=True, text=True, timeout=300)
+DC_MOTOR = Path(__file__).resolve().parents[2] / "fdi" / "models" / "examples" / "dc_motor.yaml"
+ANALYZE = [sys.executable, "-m", "testbed.cli", "analyze", str(DC_MOTOR), "--json"]
+TIMED = ("timings_s", "mso_count_seconds")
+
+
+def _answer(stdout: str) -> dict:
+    return {k: v for k, v in json.loads(stdout).items() if k not in TIMED}
+
+
+@pytest.fixture(scope="module")
+def compiled(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    """A kernel cache holding a freshly compiled MSO core, and the analysis it gave."""
+    cache = tmp_path_factory.mktemp("kernels")
+    first = subprocess.run(
+        ANALYZE, env={**os.environ, "FDI_CACHE_DIR": str(cache)}, capture_output=True, text=True, timeout=300
+    )
     assert first.returncode == 0, first.stderr
-    (so,) = tmp_path.glob("mso_core_*.so")
+    return cache, _answer(first.stdout)
+
+
+@pytest.mark.parametrize("damage", ["truncated", "altered", "no record"])
+def test_a_damaged_core_in_the_cache_is_rebuilt_not_loaded(compiled, tmp_path, damage: str) -> None:
+    """Regression (issue 28): a truncated ``mso_core_*.so`` ended every later call with SIGBUS."""
+    import shutil
+
+    cache = tmp_path / "kernels"
+    shutil.copytree(compiled[0], cache)
+    (so,) = cache.glob("mso_core_*.so")
     data = so.read_bytes()
     if damage == "truncated":
         so.write_bytes(data[:4096])
@@ -87,10 +106,10 @@ def test_a_damaged_core_in_the_cache_is_rebuilt_not_loaded(tmp_path, damage: str
         so.write_bytes(data[:-16] + bytes(16))
     else:
         so.with_name(so.name + ".json").unlink()
-    again = subprocess.run(cli, env=env, capture_output=True, text=True, timeout=300)
+    again = subprocess.run(
+        ANALYZE, env={**os.environ, "FDI_CACHE_DIR": str(cache)}, capture_output=True, text=True, timeout=300
+    )
     assert again.returncode == 0, again.stderr  # not -7 (SIGBUS), not a traceback
     assert "MSO core cache" in again.stderr and "rebuilding" in again.stderr
     assert so.read_bytes() == data  # the same core, compiled again
-    timed = ("timings_s", "mso_count_seconds")
-    answer = [{k: v for k, v in json.loads(p.stdout).items() if k not in timed} for p in (first, again)]
-    assert answer[0] == answer[1]  # and the same answer
+    assert _answer(again.stdout) == compiled[1]  # and the same answer

@@ -65,7 +65,7 @@ def test_export_is_identical_across_processes(tmp_path) -> None:
 
 
 @pytest.mark.skipif(CC is None, reason="no C compiler")
-def test_scenario_export_writes_bank_and_detector(tmp_path, capsys) -> None:
+def test_scenario_export_writes_bank_and_detector(tmp_path, capsys, shared_results) -> None:
     out = tmp_path / "unit"
     args = [
         "codegen",
@@ -74,7 +74,7 @@ def test_scenario_export_writes_bank_and_detector(tmp_path, capsys) -> None:
         "--out",
         str(out),
         "--results",
-        str(tmp_path),
+        str(shared_results),  # prop_blade's calibration, flown once for the session
     ]
     assert main(args) == 0
     text = capsys.readouterr().out

@@ -30,8 +30,12 @@ pytestmark = pytest.mark.slow
 
 
 @pytest.fixture(scope="session")
-def results_root(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return tmp_path_factory.mktemp("results")
+def results_root(tmp_path_factory: pytest.TempPathFactory, shared_results: Path) -> Path:
+    """This module's results root, with the session's shared calibration cache."""
+    root = tmp_path_factory.mktemp("results")
+    (shared_results / ".calibration").mkdir(exist_ok=True)
+    (root / ".calibration").symlink_to(shared_results / ".calibration", target_is_directory=True)
+    return root
 
 
 @pytest.fixture(scope="session")
