@@ -164,6 +164,7 @@ class ResidualBank:
         self._plans: tuple[GeneratorPlan, ...] | None = None
         self._program: BankProgram | None = None
         self._python_bank: PythonBank | None = None
+        self._units: dict[str, str] | None = None
         self._c: Any = None
         t0 = _time.perf_counter()
         if backend in ("auto", "c"):
@@ -221,13 +222,16 @@ class ResidualBank:
     @property
     def units(self) -> dict[str, str]:
         """Residual name -> the unit of its residual equation ('' when the model cannot tell;
-        see :meth:`fdi.model.symbolic.SymbolicData.equation_unit`)."""
-        sym = self.model.symbolic
-        assert sym is not None
-        return {
-            n: sym.equation_unit(g.residual) if g.residual in sym.equations else ""
-            for n, g in zip(self.names, self.generators, strict=True)
-        }
+        see :meth:`fdi.model.symbolic.SymbolicData.equation_unit`). Worked out once per bank
+        (its copies with other parameters share it): every run's result carries it."""
+        if self._units is None:
+            sym = self.model.symbolic
+            assert sym is not None
+            self._units = {
+                n: sym.equation_unit(g.residual) if g.residual in sym.equations else ""
+                for n, g in zip(self.names, self.generators, strict=True)
+            }
+        return dict(self._units)
 
     @property
     def plans(self) -> tuple[GeneratorPlan, ...]:
