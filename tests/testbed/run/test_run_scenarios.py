@@ -185,7 +185,11 @@ def test_the_readme_shows_what_run_prints(runs: dict[str, tuple[Path, dict]]) ->
     from testbed.run import human_summary
 
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    block = readme.split("What `testbed run scenarios/prop_blade.yaml` prints", 1)[1].split("```\n", 1)[1].split("```", 1)[0]
+    block = (
+        readme.split("What `testbed run scenarios/prop_blade.yaml` prints", 1)[1]
+        .split("```\n", 1)[1]
+        .split("```", 1)[0]
+    )
     assert block == human_summary(runs["prop_blade"][1]) + "\nresults: results/prop_blade/<run-id>\n"
 
 
