@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, TypedDict
 
 from .diagnosability import Causality, Detectability, Isolability, detectability, isolability
 from .model.conditioning import singular_edges
@@ -14,6 +14,7 @@ from .mso import (
     ESTIMATE_NODES,
     EXACT_NODES,
     PRECISION,
+    Method,
     MSOCount,
     count_msos,
     count_mtes,
@@ -135,13 +136,22 @@ class AnalysisReport:
         return "\n".join(lines)
 
 
+class _Budget(TypedDict):
+    """The search budgets :func:`analyze` passes on to :func:`count_msos` and :func:`count_mtes`."""
+
+    exact_nodes: int
+    estimate_nodes: int
+    precision: float
+    seed: int
+
+
 def analyze(
     model: StructuralModel,
     *,
     causality: Causality = "mixed",
     with_mtes: bool = True,
     with_msos: bool = False,
-    mso_method: str = DEFAULT_METHOD,
+    mso_method: Method = DEFAULT_METHOD,
     exact_nodes: int = EXACT_NODES,
     estimate_nodes: int = ESTIMATE_NODES,
     precision: float = PRECISION,
@@ -165,7 +175,7 @@ def analyze(
     det = detectability(model, causality=causality)
     iso = isolability(model, causality=causality)
     timings["diagnosability"] = time.perf_counter() - t
-    budget = {
+    budget: _Budget = {
         "exact_nodes": exact_nodes,
         "estimate_nodes": estimate_nodes,
         "precision": precision,
@@ -176,7 +186,7 @@ def analyze(
     msos = None
     if with_msos:
         t = time.perf_counter()
-        msos = list(mso_sets(model, method=mso_method, progress=progress)) if count.exact else None  # type: ignore[arg-type]
+        msos = list(mso_sets(model, method=mso_method, progress=progress)) if count.exact else None
         timings["msos"] = time.perf_counter() - t
     mtes = None
     mtes_count: dict[str, Any] = {}

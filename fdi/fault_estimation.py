@@ -329,7 +329,7 @@ def with_parameter_uncertainty(
     uncertainty ``relative_std`` of the parameters it scales (module docstring)."""
     if not relative_std > 0:
         return ranking
-    sign = {(m.hypothesis, m.kind): m.sign for m in models}
+    sign: dict[tuple[str, str], float] = {(m.hypothesis, m.kind): m.sign for m in models}
     out = []
     for e in ranking.estimates:
         sg = sign.get((e.hypothesis, e.kind))

@@ -170,7 +170,7 @@ def _misfit_notes(rms: list[dict[str, float]], kind: str, outlier: float) -> lis
     """Segments a residual fits far worse on than on the others: with the parameters right,
     the fault-free segments' residuals are alike, so one that stands out ``outlier`` times
     above the median of the other segments likely holds a fault (or a sensor the model lacks)."""
-    notes = []
+    notes: list[str] = []
     if len(rms) < 2:
         return notes
     for si, seg in enumerate(rms):

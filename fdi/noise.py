@@ -32,8 +32,9 @@ Examples
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -78,9 +79,13 @@ class ARModel:
 
     @classmethod
     def from_json(cls, d: dict[str, object]) -> ARModel:
+        # the values are what to_json wrote: JSON numbers and a list of them
         return cls(
-            tuple(float(a) for a in d["coefficients"]), float(d["sigma"]), float(d["mean"]), int(d["samples"])
-        )  # type: ignore[arg-type,union-attr]
+            tuple(float(a) for a in cast("Iterable[float]", d["coefficients"])),
+            float(cast(float, d["sigma"])),
+            float(cast(float, d["mean"])),
+            int(cast(int, d["samples"])),
+        )
 
 
 class ARWhitener:

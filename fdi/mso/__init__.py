@@ -38,7 +38,7 @@ from .smallest import ILPSolution, SmallestMSOSearch
 Method = Literal["auto", "decomposed", "closure", "krysander", "smallest"]
 Core = Literal["auto", "native", "python"]
 
-DEFAULT_METHOD = "decomposed"
+DEFAULT_METHOD: Method = "decomposed"
 """What ``method="auto"`` means when neither ``max_size`` nor ``limit`` is given."""
 
 EXACT_NODES = 2_000_000
