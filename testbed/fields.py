@@ -167,8 +167,9 @@ def check_fields(obj: Any) -> None:
     :class:`Spec`. Raises :class:`FieldError` (a ``ScenarioError``) naming the first
     offending field.
     """
-    owner = type(obj).__name__
-    for name, hint, spec in _rules(type(obj)):
+    cls: type = type(obj)  # plain ``type``: mypy takes a type[...] for unhashable (python/mypy#11470)
+    owner = cls.__name__
+    for name, hint, spec in _rules(cls):
         value = getattr(obj, name)
         problem = _scalar_problem(value, hint)
         if problem is None and spec is not None and value is not None:

@@ -20,7 +20,7 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from testbed.config.campaign import FaultFamily, family_from_dict
 from testbed.stamp import stamp_line
@@ -160,7 +160,8 @@ def _magnitude_label(kind: str, target: str) -> str:
     from .rows import magnitude_unit
 
     cls = FAULT_KINDS.get(kind)
-    what = f"\n({cls.description})" if cls is not None and getattr(cls, "description", "") else ""
+    # every fault class has a description ("" when it has none)
+    what = f"\n({cls.description})" if cls is not None and cls.description else ""
     return f"{kind} magnitude [{magnitude_unit(kind, target) or '?'}]{what}"
 
 
@@ -233,8 +234,9 @@ def plot_estimates(rows: Sequence[Row], path: Path) -> Path:
     for ax, (fam, sel) in zip(axes[0], sorted(fams.items())):
         detected = sum(1 for r in rows if r.ok and r.family == fam and r.detected)
         if sel:
-            x = [r.magnitude for r in sel]
-            y = [r.estimate for r in sel]
+            # estimated_runs keeps the runs with both a magnitude and an estimate
+            x = cast("list[float]", [r.magnitude for r in sel])
+            y = cast("list[float]", [r.estimate for r in sel])
             e = [1.96 * (r.estimate_std or 0.0) for r in sel]
             ax.errorbar(x, y, yerr=e, fmt="o", ms=3, lw=0.8, capsize=2)
             lo, hi = min(x + y), max(x + y)

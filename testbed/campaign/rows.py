@@ -395,11 +395,13 @@ def run_one(campaign: Campaign, calibrations: Sequence[Calibration], group: Grou
         result.flight = fly_flight(scenario, fdi, draw.flight_seed)
         t2 = time.perf_counter()
         timing = {"setup": t1 - t0, "flight": t2 - t1}
-        if result.log.diverged:
-            flown = float(result.log.time[-1]) if len(result.log.time) else 0.0
+        log = result.log
+        assert log is not None  # a simulated flight has its truth log
+        if log.diverged:
+            flown = float(log.time[-1]) if len(log.time) else 0.0
             row = Row(
                 status="diverged",
-                reason=f"flight {result.log.divergence}",
+                reason=f"flight {log.divergence}",
                 **_draw_fields(draw, scenario),
                 flown_s=flown,
             )

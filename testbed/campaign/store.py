@@ -211,7 +211,7 @@ class CampaignFolder:
         path = self.path / CAMPAIGN_FILE
         if not path.is_file():
             raise CampaignError(f"{self.path}: no {CAMPAIGN_FILE} (not a campaign folder)")
-        data = read_json(path)
+        data: Any = read_json(path)  # None (unreadable) fails the structure check below: TypeError
         try:
             runs = data["campaign"]["runs"]
             ok = isinstance(data["campaign"]["name"], str) and all(

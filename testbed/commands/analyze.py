@@ -5,6 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from typing import TYPE_CHECKING, Any, cast
+
+if TYPE_CHECKING:
+    from fdi.placement import Basis, Goal
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -82,7 +86,7 @@ def _solvability(model) -> dict:
     for e in model.equations:
         if e.derivative_of:
             continue
-        entry = {"solvable": list(e.solvable or ())}
+        entry: dict[str, Any] = {"solvable": list(e.solvable or ())}
         if sym is not None and e.name in sym.declared_solvable:
             entry["source"] = "declared"
         elif sym is not None and e.name in sym.solvability:
@@ -224,6 +228,7 @@ def _sensor_placement(args: argparse.Namespace) -> int:
     causality = args.causality or "mixed"
     if causality == "der":
         raise AnalysisError("sensor placement works in mixed or int causality (--causality mixed|int)")
+    basis = cast("Basis", causality)  # mixed or int: the --causality choices less der
     from fdi.resources import model_path
 
     model = load_model(args.model)
@@ -243,10 +248,20 @@ def _sensor_placement(args: argparse.Namespace) -> int:
         "candidates": [c.to_dict() for c in cands],
     }
     text = [f"sensor placement on {model.name}: {len(cands)} candidate locations ({source})"]
-    for goal in ("detectability", "isolability"):
-        kw = {"goal": goal, "oracle": oracle, "limit": PLACEMENT_LIMIT, "progress": progress}
-        structural = sensor_placement(model, cands, basis=causality, **kw)
-        realizable = sensor_placement(model, cands, basis="realizable", **kw)
+    goals: tuple[Goal, ...] = ("detectability", "isolability")
+    for goal in goals:
+        structural = sensor_placement(
+            model, cands, goal=goal, basis=basis, oracle=oracle, limit=PLACEMENT_LIMIT, progress=progress
+        )
+        realizable = sensor_placement(
+            model,
+            cands,
+            goal=goal,
+            basis="realizable",
+            oracle=oracle,
+            limit=PLACEMENT_LIMIT,
+            progress=progress,
+        )
         comparison = compare_placements(structural, realizable)
         data[goal] = {
             causality: structural.to_dict(),

@@ -48,7 +48,7 @@ import json
 import math
 from dataclasses import asdict, dataclass, field, fields, replace
 from pathlib import Path
-from typing import Annotated, Any, Literal, get_args
+from typing import Annotated, Any, Literal, cast, get_args
 
 import numpy as np
 
@@ -57,7 +57,7 @@ from fdi.yamlio import YamlDoc, parse_yaml
 from testbed.errors import CampaignError, ScenarioError
 from testbed.fields import CONFIG, FieldError, Spec, check_fields, fail
 from testbed.truth import ErrorModel, FaultSpec, Profile, SensorSpec, Turbulence, Wind
-from testbed.truth.config import TURBULENCE_LEVELS
+from testbed.truth.config import TURBULENCE_LEVELS, TurbulenceLevel
 from testbed.truth.faults import fault_class
 
 from .dispersion import (
@@ -232,8 +232,10 @@ class TurbulenceDispersion:
             try:
                 for lv in levels:
                     Turbulence(
-                        level=lv, wind_speed_20ft=None if w is None else float(w), severity=self.severity
-                    )  # type: ignore[arg-type]
+                        level=cast(TurbulenceLevel, lv),  # one of TURBULENCE_LEVELS: checked above
+                        wind_speed_20ft=None if w is None else float(w),
+                        severity=self.severity,
+                    )
             except FieldError as exc:
                 raise fail(self, exc.path, exc.reason) from None
 

@@ -24,10 +24,10 @@ import json
 import math
 import types
 import typing
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Hashable, Mapping
 from functools import cache
 from pathlib import Path
-from typing import Any, Literal, TypeVar, Union, get_args, get_origin
+from typing import Any, Literal, TypeVar, Union, cast, get_args, get_origin, overload
 
 from fdi.errors import did_you_mean
 from fdi.yamlio import KeyPath, YamlDoc, load_yaml
@@ -96,6 +96,8 @@ class SchemaPatch:
         return js
 
 
+# A class or type form is hashable, but mypy takes a type[...] for unhashable (python/mypy#11470),
+# so the callers cast to Hashable for the cache.
 @cache
 def _adapter(cls: Any) -> Any:
     from pydantic import TypeAdapter
@@ -150,6 +152,30 @@ def _plain(doc: YamlDoc, value: Any, path: KeyPath, error: type[ScenarioError]) 
     return value
 
 
+@overload
+def build(
+    cls: type[T],
+    doc: YamlDoc,
+    path: KeyPath = (),
+    *,
+    value: Any = dataclasses.MISSING,
+    error: type[ScenarioError] = ScenarioError,
+    default: Callable[[], Any] | None = None,
+) -> T: ...
+
+
+@overload
+def build(
+    cls: Any,
+    doc: YamlDoc,
+    path: KeyPath = (),
+    *,
+    value: Any = dataclasses.MISSING,
+    error: type[ScenarioError] = ScenarioError,
+    default: Callable[[], Any] | None = None,
+) -> Any: ...
+
+
 def build(
     cls: type[T] | Any,
     doc: YamlDoc,
@@ -158,7 +184,7 @@ def build(
     value: Any = dataclasses.MISSING,
     error: type[ScenarioError] = ScenarioError,
     default: Callable[[], Any] | None = None,
-) -> T:
+) -> T | Any:
     """Validate the node at ``path`` of ``doc`` (or ``value``, standing at ``path``) as ``cls``.
 
     A missing or null node gives ``default()`` when a default is given, else it is
@@ -178,7 +204,7 @@ def build(
         data = {}
     _plain(doc, data, path, error)
     try:
-        return _adapter(cls).validate_json(json.dumps(data), strict=True)
+        return _adapter(cast(Hashable, cls)).validate_json(json.dumps(data), strict=True)
     except ValidationError as exc:
         raise _located(doc, path, data, cls, exc, error) from None
     except FieldError as exc:  # raised outside pydantic's reach (a validator calling a constructor)
@@ -380,7 +406,7 @@ def from_data(cls: type[T], data: Any) -> T:
     from pydantic import ValidationError
 
     try:
-        return _adapter(cls).validate_python(data)  # lax: "inf" text is the number
+        return _adapter(cast(Hashable, cls)).validate_python(data)  # lax: "inf" text is the number
     except ValidationError as exc:
         err = exc.errors(include_url=False)[0]
         where = ".".join(str(p) for p in err["loc"]) or "(top)"

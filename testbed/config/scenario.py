@@ -24,7 +24,7 @@ import math
 import re
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
-from typing import Annotated, Any, Literal, get_args
+from typing import TYPE_CHECKING, Annotated, Any, Literal, get_args
 
 from fdi.errors import did_you_mean
 from fdi.yamlio import YamlDoc, parse_yaml
@@ -127,7 +127,10 @@ def _filter_field() -> Any:
 
 
 #: A ``filter`` entry: a kind name, or a mapping with its ``kind``.
-FilterField = _filter_field()
+if TYPE_CHECKING:  # the static view of the run-time Annotated alias pydantic validates
+    FilterField = TemporalFilter
+else:
+    FilterField = _filter_field()
 
 
 @dataclass(frozen=True)

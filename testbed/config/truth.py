@@ -59,7 +59,7 @@ def _flight_fields() -> list[tuple[str, Any, Any]]:
         hint = hints[name]
         if name == "turbulence":
             hint = Annotated[
-                Turbulence, shorthand(_turbulence_level, Turbulence | Literal[TURBULENCE_LEVELS])  # type: ignore[valid-type]
+                Turbulence, shorthand(_turbulence_level, Turbulence | Literal[TURBULENCE_LEVELS])
             ]
         f = by_name[name]
         default = (

@@ -112,6 +112,7 @@ def discover(folder: Path) -> list[DatasetFlight]:
 def fault_free_window(result: RunResult) -> tuple[float, float]:
     """(from, to) [s]: where an alarm is false (after settling and tare, before the onset)."""
     live = result.policy.live_from
+    assert result.flight is not None  # a replay's result holds its recorded flight
     end = result.flight.onset if result.flight.onset is not None else float(result.flight.time[-1])
     return live, max(live, end)
 
@@ -119,7 +120,7 @@ def fault_free_window(result: RunResult) -> tuple[float, float]:
 def row(ds: DatasetFlight, result: RunResult, structure: dict[str, Any]) -> dict[str, Any]:
     """The evaluation row of one flight."""
     det = result.detection
-    assert det is not None and result.isolation is not None
+    assert det is not None and result.isolation is not None and result.flight is not None
     a, b = fault_free_window(result)
     events = result.alarm_events()
     false = [t for t in events if a <= t < b]

@@ -14,6 +14,7 @@ what the flight can show uses exactly the variables it logs.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -42,7 +43,7 @@ class LoggedFlight(Flight):
     resampled: dict[str, Resampled] = field(default_factory=dict)  #: variable -> channel before validity
     fault_code: float | None = None  #: the ground truth's value at the onset
 
-    def table(self, units: dict[str, str]) -> tuple[dict[str, np.ndarray], dict[str, tuple[str, str]]]:
+    def table(self, units: Mapping[str, str]) -> tuple[dict[str, np.ndarray], dict[str, tuple[str, str]]]:
         """The flight's own columns for ``timeseries.parquet`` and their (unit, description)."""
         from testbed.tables import NO_UNIT
 

@@ -20,7 +20,7 @@ import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypedDict
 
 import numpy as np
 
@@ -29,7 +29,7 @@ from fdi.model import StructuralModel, load_model
 from fdi.resgen import ConditionedSearch, ResidualGenerator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash, unique_names
 from testbed.config import BankChoice, ModelBinding, Scenario, bank_file, load_binding
-from testbed.config.scenario import packaged_models, resolve_model
+from testbed.config.scenario import Integrator, packaged_models, resolve_model
 from testbed.errors import ScenarioError
 from testbed.truth.parameters import load_parameters, parameters_path
 
@@ -232,8 +232,8 @@ def resolve_bank(
 
         names, gens = all_generators(model, path)
         return names, gens, f"all valid generators of the fault-driven search ({len(gens)})"
-    names: list[str] = []
-    gens: list[ResidualGenerator] = []
+    names = []
+    gens = []
     singular_used: list[str] = []
     if choice.names:
         shipped_names, shipped = load_bank_spec(path, model)
@@ -269,6 +269,12 @@ def resolve_bank(
     return names, gens, "scenario list" + note
 
 
+class _BankOptions(TypedDict, total=False):
+    """The keyword arguments :func:`build_unit` passes on to ``ResidualBank`` when given."""
+
+    integrator: Integrator
+
+
 def build_unit(
     model: str | Path,
     *,
@@ -276,7 +282,7 @@ def build_unit(
     bank: BankChoice | Path | None = None,
     aircraft: str | None = None,
     overrides: Sequence[tuple[str, str]] = (),
-    integrator: str | None = None,
+    integrator: Integrator | None = None,
     loaded: StructuralModel | None = None,
 ) -> FdiUnit:
     """Load the model, check its binding, resolve the bank and build it with the nominal
@@ -331,7 +337,7 @@ def build_unit(
         source = bpath.name
     assert m.symbolic is not None
     params = dict(m.symbolic.parameters)
-    kw = {"integrator": integrator} if integrator is not None else {}
+    kw: _BankOptions = {"integrator": integrator} if integrator is not None else {}
     rb = ResidualBank(m, gens, names=names, parameters=params, **kw)
     if checked is not None:
         unbound = [k for k in rb.inputs if k not in checked.mapping]

@@ -119,6 +119,13 @@ TURB_MILSPEC = 3
 _quiet = False
 
 
+def _existing(pm: jsbsim.FGPropertyManager, path: str) -> jsbsim.FGPropertyNode:
+    """The node of a property known to exist (``get_node`` is typed optional)."""
+    node = pm.get_node(path)
+    assert node is not None
+    return node
+
+
 def _silence_jsbsim() -> None:
     global _quiet
     if not _quiet:
@@ -174,24 +181,24 @@ class JSBSimAdapter:
         if missing:
             raise SimulationError(f"{folder}: JSBSim model lacks properties: {', '.join(missing)}")
         # JSBSim silently ignores a write to a read-only property (e.g. ic/vw-north-fps)
-        read_only = [p for p in written if not pm.get_node(p).get_attribute(jsbsim.Attribute.WRITE)]
+        read_only = [p for p in written if not _existing(pm, p).get_attribute(jsbsim.Attribute.WRITE)]
         if read_only:
             raise SimulationError(f"{folder}: JSBSim properties are read-only: {', '.join(read_only)}")
         self._pm = pm
-        self.read_nodes = [pm.get_node(p) for _, p, _ in RAW_READS]
-        self._wind_nodes = [pm.get_node(p) for p in MEAN_WIND]
+        self.read_nodes = [_existing(pm, p) for _, p, _ in RAW_READS]
+        self._wind_nodes = [_existing(pm, p) for p in MEAN_WIND]
         self.wind: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
-    def node(self, path: str):
+    def node(self, path: str) -> jsbsim.FGPropertyNode:
         """A cached node for an arbitrary, existing property (SimulationError otherwise)."""
         if not self._pm.hasNode(path):
             raise SimulationError(f"JSBSim model '{self.aircraft}' has no property '{path}'")
-        return self._pm.get_node(path)
+        return _existing(self._pm, path)
 
-    def writer(self, key: str) -> Callable[[float], None]:
+    def writer(self, key: str) -> Callable[[float], object]:
         """A fast setter taking an SI value for one of :data:`WRITES`."""
         path, factor = WRITES[key]
-        set_value = self._pm.get_node(path).set_double_value
+        set_value = _existing(self._pm, path).set_double_value
         if factor == 1.0:
             return set_value
         return lambda x: set_value(x * factor)
@@ -220,11 +227,11 @@ class JSBSimAdapter:
         """
         for key, value in values.items():
             path, factor = IC[key]
-            self._pm.get_node(path).set_double_value(value * factor)
+            _existing(self._pm, path).set_double_value(value * factor)
         self.wind = (float(wind[0]), float(wind[1]), float(wind[2]))
         if any(self.wind):
             for path, w in zip(IC_GROUND_VELOCITY, self.wind, strict=True):
-                node = self._pm.get_node(path)
+                node = _existing(self._pm, path)
                 node.set_double_value(node.get_double_value() + w / FT)
         self._apply_wind()
 

@@ -80,7 +80,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from .parameters import DEFAULT_AIRCRAFT, AircraftParameters, load_parameters
@@ -127,7 +127,7 @@ def _value(x: float) -> str:
     return f"<value>{num(x)}</value>"
 
 
-def _lin_terms(terms: list[tuple[float, str | None, str | None]], indent: str) -> str:
+def _lin_terms(terms: Sequence[tuple[float, str | None, str | None]], indent: str) -> str:
     """Sum of coefficient * [scale] * [variable] terms, zero coefficients dropped."""
     out = []
     for coef, scale, var in terms:
@@ -137,6 +137,7 @@ def _lin_terms(terms: list[tuple[float, str | None, str | None]], indent: str) -
             out.append(f"{indent}{_value(coef)}")
             continue
         if coef == 1.0 and scale is None:
+            assert var is not None  # both None is the constant term above
             out.append(f"{indent}{_prop(var)}")
             continue
         parts = [_value(coef)]

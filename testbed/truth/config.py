@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from typing import Annotated, Literal, get_args
+from typing import Annotated, Any, Literal, get_args
 
 from fdi.errors import did_you_mean
 from testbed.errors import ScenarioError
@@ -292,7 +292,7 @@ class TruthConfig:
         """A copy with one sensor's spec replaced."""
         return replace(self, sensors=tuple(spec if s.name == spec.name else s for s in self.sensors))
 
-    def replace(self, **changes: object) -> TruthConfig:
+    def replace(self, **changes: Any) -> TruthConfig:
         """A validated copy with some fields changed (``dataclasses.replace``)."""
         return replace(self, **changes)
 

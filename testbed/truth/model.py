@@ -38,9 +38,9 @@ import math
 import struct
 import time
 import zlib
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple, cast
 
 import numpy as np
 
@@ -64,6 +64,9 @@ from .log import Divergence, FaultTrace, FlightLog, Signals, Timings
 from .parameters import AircraftParameters, load_parameters, parameters_path
 from .sensors import SENSOR_TYPES
 from .sensors.base import SensorStream
+
+if TYPE_CHECKING:
+    from typing_extensions import Buffer
 
 #: Healthy value of every physical-fault hook.
 HOOK_BASE = {k: 0.0 for k in WRITES}
@@ -100,7 +103,7 @@ class StepResult(NamedTuple):
         return self.info.time
 
     @property
-    def index(self) -> int:
+    def index(self) -> int:  # type: ignore[override]  # shadows tuple.index on purpose: the sample index
         return self.info.index
 
     @property
@@ -124,8 +127,13 @@ class ResetResult(NamedTuple):
         return self.info.time
 
     @property
-    def index(self) -> int:
+    def index(self) -> int:  # type: ignore[override]  # shadows tuple.index on purpose: the sample index
         return self.info.index
+
+
+def _copier(set_value: Callable[[float], object], get: Callable[[], float]) -> Callable[[float], object]:
+    """A scheduled setter that ignores its value and writes ``get()`` (a stuck surface's hold)."""
+    return lambda _v: set_value(get())
 
 
 def _stream(seed: int, *key: int) -> np.random.SeedSequence:
@@ -359,7 +367,7 @@ class TruthModel:
         CL = 2 * p["m0"] * p["g0"] / (rho * airspeed**2 * p["S"])
         return (CL - p["C_L_0"]) / p["C_L_alpha"]
 
-    def _build_schedule(self) -> list[tuple[int, int, Callable[[float], None], float, str]]:
+    def _build_schedule(self) -> list[tuple[int, int, Callable[[float], object], float, str]]:
         """Every precomputed write: (sample, order, setter, value, hook), sorted."""
         cfg = self.config
         ad = self._adapter
@@ -383,20 +391,20 @@ class TruthModel:
             prev = np.concatenate(([HOOK_BASE[hook]], values[:-1]))
             for k in np.flatnonzero(values != prev):
                 events.append(Event(int(k), hook, float(values[k]), order=1))
-        out = []
+        out: list[tuple[int, int, Callable[[float], object], float, str]] = []
         for e in events:
             out.append((e.index, e.order, ad.writer(e.key), e.value, e.key))
         # "stuck where it is": copy the surface position at each onset, before the flag
         for hook, prop in holds.items():
             flag = hook.replace("_stuck_rad", "_stuck")
-            arr = totals.get(flag)
-            if arr is None:
+            flags = totals.get(flag)
+            if flags is None:
                 continue
-            onsets = np.flatnonzero((arr > 0.5) & (np.concatenate(([0.0], arr[:-1])) <= 0.5))
+            onsets = np.flatnonzero((flags > 0.5) & (np.concatenate(([0.0], flags[:-1])) <= 0.5))
             node = ad.node(prop)
             set_hold = ad.writer(hook)
             for k in onsets:
-                out.append((int(k), 0, (lambda _v, s=set_hold, g=node.get_double_value: s(g())), 0.0, hook))
+                out.append((int(k), 0, _copier(set_hold, node.get_double_value), 0.0, hook))
         out.sort(key=lambda e: (e[0], e[1]))
         return out
 
@@ -412,7 +420,7 @@ class TruthModel:
         self._set_altitude = self.adapter_writer("altitude_cmd")
         return g
 
-    def adapter_writer(self, key: str) -> Callable[[float], None]:
+    def adapter_writer(self, key: str) -> Callable[[float], object]:
         assert self._adapter is not None
         return self._adapter.writer(key)
 
@@ -449,7 +457,8 @@ class TruthModel:
         gdv = type(nodes[0]).get_double_value
         width = len(nodes) * 8
         pack = struct.Struct(f"{len(nodes)}d").pack_into
-        raw = memoryview(self._buf).cast("B")  # rows are packed straight into the array
+        # rows are packed straight into the array (numpy types its buffer for Python >= 3.12 only)
+        raw = memoryview(cast("Buffer", self._buf)).cast("B")
         fps = self.config.frames_per_sample
         sched = self._schedule
         n_sched = len(sched)
@@ -486,7 +495,7 @@ class TruthModel:
         self._buf[k] = [n.get_double_value() for n in nodes]
         self._check(k, list(self._buf[k]))
 
-    def _check(self, k: int, row: list[float]) -> bool:
+    def _check(self, k: int, row: Sequence[float]) -> bool:
         """Full divergence diagnosis of sample k; True (and the flight stops) if diverged."""
         lim = self.config.limits
         rate = self.config.log_rate

@@ -253,10 +253,10 @@ def calibrate_from(
         if only is not None and n not in only:
             unused[n] = "not evaluable on the replayed flight"
             continue
-        finite = sum(
-            int(np.isfinite(f.residuals[n][f.time >= policy.live_from]).sum() >= 2)  # type: ignore[index,operator]
-            for f in done
-        )
+        finite = 0  # flights with finite data on the residual
+        for f in done:
+            assert f.time is not None and f.residuals is not None
+            finite += int(np.isfinite(f.residuals[n][f.time >= policy.live_from]).sum() >= 2)
         if finite < min_flights:
             unused[n] = f"not calibrated (data from fewer than {min_flights} flights)"
     usable = [n for n in names if n not in unused]

@@ -134,7 +134,7 @@ def emulate(
 
 def first_responders(sensitivity: Mapping[str, Mapping[str, float]]) -> dict[str, frozenset[str]]:
     """Hypothesis -> the residuals that respond most (see the module docstring)."""
-    out = {}
+    out: dict[str, frozenset[str]] = {}
     for h, resp in sensitivity.items():
         top = max((abs(v) for v in resp.values()), default=0.0)
         if top < MIN_RESPONSE:

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
+from typing import TypedDict
 
 import numpy as np
 
@@ -26,6 +27,22 @@ from .extremes import rate_thresholds
 #: monitored calibration flight: then a flight holds at least MEMORY independent stretches of
 #: it, and its maxima over the flight are what the calibration saw.
 MEMORY = 10.0
+
+
+class _Timing(TypedDict):
+    """When the filter's monitoring starts (keyword arguments of the tracker's calibration)."""
+
+    settling: float
+    live_from: float
+
+
+class _Whitening(TypedDict):
+    """The keyword arguments of :func:`whiten_tracker` beyond :class:`_Timing`."""
+
+    max_order: int
+    noise_window: float
+    adapt: bool
+    gate: float
 
 
 def calibrate_sequential(
@@ -51,10 +68,13 @@ def calibrate_sequential(
         if n not in excluded and not all(np.isfinite(f.residuals[n]).mean() > 0.99 for f in fr):
             excluded[n] = "not finite"
     biases = unit.biases
-    kw = dict(settling=policy.settling, live_from=policy.live_from)
-    wk = dict(
-        max_order=max(1, cfg.whiten), noise_window=cfg.noise_window, adapt=cfg.adapt_noise, gate=cfg.gate
-    )
+    kw: _Timing = {"settling": policy.settling, "live_from": policy.live_from}
+    wk: _Whitening = {
+        "max_order": max(1, cfg.whiten),
+        "noise_window": cfg.noise_window,
+        "adapt": cfg.adapt_noise,
+        "gate": cfg.gate,
+    }
     # the innovations' noise model whitens them and tells the residuals whose drift the filter
     # cannot hold (a unit root: integrating residuals on flights this long); the filter is
     # calibrated again without those, until none is left. A correlation time tau = frame /

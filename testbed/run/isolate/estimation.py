@@ -53,7 +53,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -122,7 +122,9 @@ def fault_models(fdi: FdiUnit) -> dict[str, tuple[FaultModel, ...]]:
         est = comp.estimate
         if est is None:
             continue
-        bounds = tuple(est.range) if est.range is not None else (-math.inf, math.inf)
+        bounds = (
+            cast("tuple[float, float]", tuple(est.range)) if est.range is not None else (-math.inf, math.inf)
+        )
         if est.input is not None:
             model = FaultModel(name, "constant", (est.input,), est.size, label=est.label, bounds=bounds)
         else:
