@@ -21,13 +21,14 @@ test: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
 	$(VENV)/bin/lint-imports --no-cache
+	$(VENV)/bin/mypy
 	$(VENV)/bin/python -m pytest -n auto
 
 bench: $(STAMP)
 	for b in tests/benchmarks/bench_*.py; do $(VENV)/bin/python $$b || exit 1; done
 
 typecheck: $(STAMP)
-	$(VENV)/bin/pip install --quiet mypy && $(VENV)/bin/mypy
+	$(VENV)/bin/mypy
 
 lint: $(STAMP)
 	$(VENV)/bin/ruff check . && $(VENV)/bin/ruff format --check .
