@@ -85,3 +85,20 @@ def test_nothing_shipped_cites_a_file_outside_the_repository() -> None:
         if any(s in line for s in outside)
     ]
     assert offenders == [], "cite the paper or book instead"
+
+
+def test_the_tutorial_runs_from_an_empty_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """docs/tutorial.md, every example, where a user runs it: an empty folder, not the
+    repository root (issue 28: it named files relative to the root). Its outputs are checked
+    as doctests."""
+    import doctest
+
+    monkeypatch.chdir(tmp_path)
+    result = doctest.testfile(
+        str(ROOT / "docs" / "tutorial.md"),
+        module_relative=False,
+        optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE,
+        raise_on_error=False,
+        report=True,
+    )
+    assert result.attempted > 25 and result.failed == 0, result

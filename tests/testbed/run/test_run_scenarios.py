@@ -249,7 +249,7 @@ def test_a_diverging_run_writes_its_reason_and_exits_non_zero(
 def test_scenarios_command_lists_what_each_tests(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["scenarios"]) == 0
     out = capsys.readouterr().out
-    lines = out.splitlines()
+    lines = [line for line in out.splitlines() if line.strip()]
     assert lines[0].split() == ["name", "kind", "flight", "runs", "what", "it", "tests"]
     rows = {line.split()[0]: line for line in lines[1:] if line.strip() and not line.startswith("run one")}
     for name in [*FAULTY, "cruise_nominal"]:
