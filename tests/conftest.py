@@ -10,8 +10,11 @@ from hypothesis import settings
 from fdi.model import StructuralModel, load_model
 
 # Hypothesis's default 200 ms deadline per example makes a test's answer depend on the
-# machine's load; the examples' size is bounded by the strategies instead.
-settings.register_profile("testbed", deadline=None)
+# machine's load; the examples' size is bounded by the strategies instead. Derandomized: each
+# test draws the same examples on every run (its seed is the test's own name), so a failure
+# reproduces and a run's length does not vary with the draw (a random draw once made one
+# lattice test take 9 times as long). `--hypothesis-seed` still explores afresh.
+settings.register_profile("testbed", deadline=None, derandomize=True, database=None)
 settings.load_profile("testbed")
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -4,7 +4,8 @@
 final) with the axes that show numbers but no ``[unit]`` in their label. An axis with
 categorical ticks (names, as in the confusion matrix) needs no unit; an axis
 whose tick labels are hidden (the inner panels of a shared x axis) is labelled by its
-neighbour.
+neighbour. It also records every title, label, tick label and legend text that the saved
+image cuts off (drawn past the figure's edge).
 """
 
 from __future__ import annotations
@@ -32,6 +33,32 @@ def axes_without_unit(fig: Any) -> list[str]:
     return bad
 
 
+def clipped_texts(fig: Any) -> list[str]:
+    """``clipped: '<text>'`` for each drawn title, label, tick label or legend text of ``fig``
+    that reaches past its edges."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    texts = [*fig.texts]
+    for ax in fig.axes:
+        texts += [ax.title, ax._left_title, ax._right_title, ax.xaxis.label, ax.yaxis.label]
+        for axis in (ax.xaxis, ax.yaxis):
+            lo, hi = sorted(axis.get_view_interval())
+            locs = axis.get_majorticklocs()
+            texts += [t for t, x in zip(axis.get_ticklabels(), locs) if lo <= x <= hi]
+        legend = ax.get_legend()
+        if legend is not None:
+            texts += list(legend.get_texts())
+    width, height = fig.bbox.width, fig.bbox.height
+    bad = []
+    for text in texts:
+        if not text.get_visible() or not str(text.get_text()).strip():
+            continue
+        box = text.get_window_extent(renderer)
+        if box.x0 < -1 or box.y0 < -1 or box.x1 > width + 1 or box.y1 > height + 1:
+            bad.append(f"clipped: {text.get_text()!r}")
+    return bad
+
+
 def _is_number(text: str) -> bool:
     try:
         float(text.replace("\N{MINUS SIGN}", "-"))
@@ -42,7 +69,8 @@ def _is_number(text: str) -> bool:
 
 @contextmanager
 def saved_figures(monkeypatch: pytest.MonkeyPatch) -> Iterator[dict[str, list[str]]]:
-    """Inside the block, every ``Figure.savefig`` is recorded: file name -> axes without unit."""
+    """Inside the block, every ``Figure.savefig`` is recorded: file name -> axes without unit
+    and texts cut off."""
     from pathlib import Path
 
     from matplotlib.figure import Figure
@@ -53,7 +81,7 @@ def saved_figures(monkeypatch: pytest.MonkeyPatch) -> Iterator[dict[str, list[st
     def savefig(self: Any, fname: Any, *args: Any, **kwargs: Any) -> Any:
         out = save(self, fname, *args, **kwargs)
         name = re.sub(r"^\.(.+)\.\d+\.tmp\.png$", r"\1", Path(str(fname)).name)  # atomic writes
-        seen[name] = axes_without_unit(self)
+        seen[name] = axes_without_unit(self) + clipped_texts(self)
         return out
 
     with monkeypatch.context() as m:

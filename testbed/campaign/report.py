@@ -44,17 +44,35 @@ def _save(fig: Any, path: Path) -> Path:
     return path
 
 
+#: Panels per row of a per-family figure: a report page shows four legibly.
+PANELS_PER_ROW = 4
+
+
+def _panels(n: int, width: float, height: float) -> tuple[Any, list[Any]]:
+    """A figure of ``n`` panels (``width`` x ``height`` inches each), at most
+    :data:`PANELS_PER_ROW` to a row; the unused cells of the last row are hidden."""
+    import matplotlib.pyplot as plt
+
+    n = max(1, n)
+    cols = min(n, PANELS_PER_ROW)
+    rows = -(-n // cols)
+    fig, grid = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False)
+    axes = list(grid.ravel())
+    for ax in axes[n:]:
+        ax.set_visible(False)
+    return fig, axes[:n]
+
+
 def _bin_center(b: dict[str, Any]) -> float:
     lo, hi = b["bin"]
     return 0.5 * (lo + hi)
 
 
 def plot_roc(summary: dict[str, Any], path: Path) -> Path:
-    import matplotlib.pyplot as plt
 
     fams = summary["roc"]
-    fig, axes = plt.subplots(1, max(1, len(fams)), figsize=(5.4 * max(1, len(fams)), 5.0), squeeze=False)
-    for ax, r in zip(axes[0], fams):
+    fig, axes = _panels(len(fams), 5.4, 5.0)
+    for ax, r in zip(axes, fams):
         c = r["curve"]
         ax.plot(c["fpr"], c["tpr"], color="k", lw=1.8, label=f"all magnitudes (AUC {_f(r['auc'])})")
         for b in r["bins"]:
@@ -77,14 +95,13 @@ def plot_roc(summary: dict[str, Any], path: Path) -> Path:
 def plot_delay_ecdf(
     summary: dict[str, Any], rows: Sequence[Row], families: Sequence[FaultFamily], path: Path
 ) -> Path:
-    import matplotlib.pyplot as plt
 
     from .stats import bin_label, binned, ecdf
 
     fams = summary["delay"]["families"]
-    fig, axes = plt.subplots(1, max(1, len(fams)), figsize=(5.4 * max(1, len(fams)), 4.4), squeeze=False)
+    fig, axes = _panels(len(fams), 5.4, 4.4)
     by_label = {f.label: f for f in families}
-    for ax, d in zip(axes[0], fams):
+    for ax, d in zip(axes, fams):
         fam = by_label.get(d["family"])
         fr = [r for r in rows if r.ok and r.family == d["family"]]
         groups = [("all magnitudes", fr)]
@@ -117,11 +134,10 @@ def plot_delay_ecdf(
 
 
 def plot_detection(summary: dict[str, Any], path: Path) -> Path:
-    import matplotlib.pyplot as plt
 
     dets = summary["detection"]
-    fig, axes = plt.subplots(1, max(1, len(dets)), figsize=(5.4 * max(1, len(dets)), 4.2), squeeze=False)
-    for ax, d in zip(axes[0], dets):
+    fig, axes = _panels(len(dets), 5.4, 4.2)
+    for ax, d in zip(axes, dets):
         bins = [b for b in d["bins"] if b["n"]]
         x = [_bin_center(b) for b in bins]
         p = [b["p"] for b in bins]
@@ -227,11 +243,10 @@ def estimated_runs(rows: Sequence[Row]) -> dict[str, list[Row]]:
 
 def plot_estimates(rows: Sequence[Row], path: Path) -> Path:
     """Estimated against injected magnitude per family, with the 95 % intervals."""
-    import matplotlib.pyplot as plt
 
     fams = estimated_runs(rows)
-    fig, axes = plt.subplots(1, max(1, len(fams)), figsize=(4.2 * max(1, len(fams)), 4.0), squeeze=False)
-    for ax, (fam, sel) in zip(axes[0], sorted(fams.items())):
+    fig, axes = _panels(len(fams), 4.6, 4.2)
+    for ax, (fam, sel) in zip(axes, sorted(fams.items())):
         detected = sum(1 for r in rows if r.ok and r.family == fam and r.detected)
         if sel:
             # estimated_runs keeps the runs with both a magnitude and an estimate
@@ -248,7 +263,9 @@ def plot_estimates(rows: Sequence[Row], path: Path) -> Path:
         unit = magnitude_unit(kind, target) or "?"
         ax.set_xlabel(f"injected magnitude [{unit}]")
         ax.set_ylabel(f"estimated magnitude [{unit}]")
-        ax.set_title(f"{fam}: {len(sel)}/{detected} detected runs estimated as injected", fontsize=9)
+        ax.set_title(
+            f"{fam}\n{len(sel)} of {detected} detected runs estimated as the injected fault", fontsize=9
+        )
         ax.grid(True, lw=0.3)
     return _save(fig, path)
 
@@ -364,24 +381,31 @@ def markdown(summary: dict[str, Any], rows: Sequence[Row] = ()) -> str:
             f"| {name} | {f['runs']} | {f['alarms']} | {f['hours']:.3f} | {rate} | {_ci(f['runs_with_false_alarm'])} |"
         )
     if summary.get("turbulence"):
+        # one row per family, one column per condition: the families outnumber the conditions
+        conds = summary["turbulence"]
         out += [
             "",
             "## By turbulence (all magnitudes)",
             "",
-            "| condition | "
-            + " | ".join(f"P_D {d['family']}" for d in summary["detection"])
-            + " | false alarms [1/h] |",
-            "|---|" + "---|" * (len(summary["detection"]) + 1),
+            "P_D per fault family (detected/runs: rate [95 % Wilson interval]) and the false-alarm rate, per condition.",
+            "",
+            "| family | " + " | ".join(t["condition"] for t in conds) + " |",
+            "|---|" + "---|" * len(conds),
         ]
-        for t in summary["turbulence"]:
+        for k, d in enumerate(summary["detection"]):
+            cells = " | ".join(
+                f"{t['detection'][k]['k']}/{t['detection'][k]['n']}: {_ci(t['detection'][k])}" for t in conds
+            )
+            out.append(f"| P_D {d['family']} | {cells} |")
+        rates = []
+        for t in conds:
             f = t["false_alarms"]
-            rate = (
+            rates.append(
                 "-"
                 if f["rate_per_hour"] is None
                 else f"{f['rate_per_hour']:.2f} [{f['ci'][0]:.2f}, {f['ci'][1]:.2f}]"
             )
-            cells = " | ".join(f"{x['k']}/{x['n']}: {_ci(x)}" for x in t["detection"])
-            out.append(f"| {t['condition']} | {cells} | {rate} |")
+        out.append("| false alarms [1/h] | " + " | ".join(rates) + " |")
     out += [
         "",
         "## Detection delay [s]",
@@ -483,6 +507,9 @@ _STYLE = """
 body { font-family: sans-serif; max-width: 72em; margin: 2em auto; padding: 0 1em; color: #222; }
 table { border-collapse: collapse; margin: 0.8em 0; font-size: 0.9em; }
 th, td { border: 1px solid #ccc; padding: 0.25em 0.6em; text-align: left; }
+td:first-child { overflow-wrap: anywhere; }
+table.matrix th + th { writing-mode: vertical-rl; transform: rotate(180deg); white-space: nowrap; }
+div.wide { max-width: 100%; overflow-x: auto; }
 th { background: #eef; cursor: pointer; }
 th[data-order="up"]::after { content: " \\25B2"; } th[data-order="down"]::after { content: " \\25BC"; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
@@ -539,10 +566,11 @@ def html_report(text: str, folder: Path) -> str:
                 block.append([c.strip() for c in lines[i].strip().strip("|").split("|")])
                 i += 1
             head, rows = block[0], [r for r in block[1:] if not all(set(c) <= {"-"} for c in r)]
-            body.append('<table class="sortable"><thead><tr>')
+            kind = "sortable matrix" if len(head) > 10 else "sortable"  # many columns: vertical headers
+            body.append(f'<div class="wide"><table class="{kind}"><thead><tr>')
             body.append("".join(f"<th>{_inline(c)}</th>" for c in head) + "</tr></thead><tbody>")
             body += ["<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r) + "</tr>" for r in rows]
-            body.append("</tbody></table>")
+            body.append("</tbody></table></div>")
             continue
         elif line.startswith("!["):
             alt, src = line[2:].split("](", 1)

@@ -4,6 +4,7 @@ Ctrl-C and a SIGKILL of the main process followed by a resume (none lost, none d
 
 from __future__ import annotations
 
+import html
 import json
 import os
 import shutil
@@ -120,13 +121,29 @@ def test_every_axis_of_the_campaign_plots_names_its_unit(
     assert seen == {name: [] for name in PLOTS}
 
 
-def test_report_html_renders_in_headless_chromium(reference: CampaignResult, tmp_path: Path) -> None:
-    folder = reference.folder
-    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
-    if chromium is None:
-        pytest.skip("no Chromium: `apt-get install chromium` for the screenshot check (docs/outputs.md)")
-    shot = tmp_path / "report.png"
-    subprocess.run(
+#: Run in the page once it has loaded: the page's scroll width, its viewport width, the
+#: elements that reach past the viewport's right edge (a table inside its scroll box counts as
+#: the box) and the tables that need their box's scroll bar, into a ``<pre id="fit">``.
+FIT_SCRIPT = """
+window.addEventListener("load", function () {
+  var width = document.documentElement.clientWidth, over = [], scrolled = [];
+  document.querySelectorAll("body *").forEach(function (e) {
+    var box = e.closest("div.wide");
+    if (box && box !== e) return;
+    var right = e.getBoundingClientRect().right;
+    if (right > width + 1) over.push(e.tagName + " to " + Math.round(right) + " px: " + e.textContent.slice(0, 50));
+    if (box === e && e.scrollWidth > e.clientWidth + 1) scrolled.push(e.textContent.slice(0, 50));
+  });
+  var out = document.createElement("pre");
+  out.id = "fit";
+  out.textContent = JSON.stringify({scroll: document.documentElement.scrollWidth, width: width, over: over, scrolled: scrolled});
+  document.body.appendChild(out);
+});
+"""
+
+
+def _chromium(chromium: str, profile: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
         [
             chromium,
             "--headless",
@@ -137,14 +154,31 @@ def test_report_html_renders_in_headless_chromium(reference: CampaignResult, tmp
             "--disable-background-networking",
             "--disable-component-update",
             "--disable-sync",
-            f"--user-data-dir={tmp_path / 'profile'}",
-            "--window-size=1200,1600",
-            f"--screenshot={shot}",
-            (folder / "report.html").as_uri(),
+            f"--user-data-dir={profile}",
+            *args,
         ],
         capture_output=True,
+        text=True,
         timeout=120,
         check=True,
+    )
+
+
+def test_report_html_renders_in_headless_chromium(reference: CampaignResult, tmp_path: Path) -> None:
+    import json
+    import re
+
+    folder = reference.folder
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        pytest.skip("no Chromium: `apt-get install chromium` for the screenshot check (docs/outputs.md)")
+    shot = tmp_path / "report.png"
+    _chromium(
+        chromium,
+        tmp_path / "profile",
+        "--window-size=1200,1600",
+        f"--screenshot={shot}",
+        (folder / "report.html").as_uri(),
     )
     import matplotlib.image
 
@@ -153,6 +187,22 @@ def test_report_html_renders_in_headless_chromium(reference: CampaignResult, tmp
     assert pixels.shape[:2] == (1600, 1200) and inked > 0.03, (
         inked
     )  # text, tables and plots, not a blank page
+    # the page fits its width: at a laptop's width every table and plot fits as it is; in a
+    # narrow window a wide table scrolls inside its own box, and the page still fits
+    page = (folder / "report.html").read_text(encoding="utf-8")
+    probe = tmp_path / "fit.html"
+    probe.write_text(page.replace("</body>", f"<script>{FIT_SCRIPT}</script></body>"), encoding="utf-8")
+    for width in (1200, 800):
+        dom = _chromium(
+            chromium, tmp_path / "profile", f"--window-size={width},1600", "--dump-dom", probe.as_uri()
+        ).stdout
+        found = re.search(r'<pre id="fit">(.*?)</pre>', dom, re.S)
+        assert found is not None, dom[-500:]
+        fit = json.loads(html.unescape(found.group(1)))
+        assert fit["width"] > 0.9 * width - 40 and fit["scroll"] <= fit["width"], fit
+        assert fit["over"] == [], fit["over"][:5]
+        if width == 1200:
+            assert fit["scrolled"] == [], fit["scrolled"]
 
 
 def test_shipped_campaign_at_reduced_count(reference: CampaignResult) -> None:
