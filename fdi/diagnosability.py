@@ -117,6 +117,57 @@ def overdetermined_rows(
     return frozenset(_dm_rows(model, keep, full)["plus"])
 
 
+class OverdeterminedPart:
+    """M+ of row subsets of one model, for callers that ask many times (isolability, placement).
+
+    The same answer as :func:`overdetermined_rows`, which is its reference; in mixed and
+    integral causality it is computed by the compiled core (``dm_plus`` in
+    ``fdi/mso/_core.c``) when a C compiler is available, about a hundred times faster.
+
+    Parameters
+    ----------
+    model : StructuralModel
+    core : {"auto", "python"}
+        ``"python"`` forces :func:`overdetermined_rows`.
+
+    Examples
+    --------
+    >>> from fdi.model.structural import model_from_rows
+    >>> m = model_from_rows([["x"], ["x"], ["x", "y"]])
+    >>> sorted(OverdeterminedPart(m)(range(3)))
+    [0, 1]
+    """
+
+    def __init__(self, model: StructuralModel, *, core: str = "auto") -> None:
+        self.model = model
+        self._native: Any = None
+        if core != "python":
+            from .mso import native
+
+            if native.available():
+                self._native = native.NativePlus(
+                    model.n_unknowns, model.eq_vars, _without_derivative_edges(model)
+                )
+
+    @property
+    def compiled(self) -> bool:
+        """True when the compiled core answers."""
+        return self._native is not None
+
+    def __call__(self, rows: Iterable[int] | None = None, causality: Causality = "mixed") -> frozenset[int]:
+        """Rows of M+ of ``rows`` (default: all equations) in ``causality``."""
+        _check(causality)
+        if self._native is None or causality == "der":
+            return overdetermined_rows(self.model, rows, causality)
+        n = self.model.n_equations
+        mask = bytearray(n) if rows is not None else bytearray(b"\x01" * n)
+        if rows is not None:
+            for r in rows:
+                mask[r] = 1
+        out = self._native.plus(bytes(mask), causality == "int")
+        return frozenset(np.flatnonzero(np.frombuffer(out, dtype=np.uint8)).tolist())
+
+
 def _x_col(model: StructuralModel, r: int) -> int:
     x, _ = model.equations[r].derivative_of  # type: ignore[misc]
     return model.var_index[x]
@@ -149,7 +200,7 @@ def detectability(model: StructuralModel, *, causality: Causality = "mixed") -> 
     >>> detectability(m).undetectable
     ('f3',)
     """
-    plus = overdetermined_rows(model, causality=causality)
+    plus = OverdeterminedPart(model)(causality=causality)
     det = tuple(f for f in model.faults if any(r in plus for r in model.fault_equations[f]))
     return Detectability(det, tuple(f for f in model.faults if f not in det), causality)
 
@@ -230,9 +281,10 @@ def isolability(model: StructuralModel, *, causality: Causality = "mixed") -> Is
     n = len(faults)
     iso = np.zeros((n, n), dtype=bool)
     all_rows = set(range(model.n_equations))
+    test = OverdeterminedPart(model)
     for j, fj in enumerate(faults):
         rows = all_rows - set(model.fault_equations[fj])
-        plus = overdetermined_rows(model, rows, causality)
+        plus = test(rows, causality)
         for i, fi in enumerate(faults):
             if i != j and any(r in plus for r in model.fault_equations[fi]):
                 iso[i, j] = True

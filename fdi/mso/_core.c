@@ -1187,3 +1187,201 @@ long long st_walks(Search *S, int s, int count, int exact, double beta, u64 *rng
     walker_free(&K);
     return nodes;
 }
+
+/* ---------------------------------------------------------------- over-determined part M+
+ * dm_new / dm_plus / dm_free: the rows of the over-determined part M+ of a subset of the
+ * rows of one model, in mixed or integral causality, as fdi.diagnosability.overdetermined_rows
+ * computes them (same definition, same result; it is the reference in the tests): a maximum
+ * matching (greedy start, then one breadth-first augmenting search per free row), M+ as the
+ * rows reached by alternating paths from the unmatched rows (Dulmage and Mendelsohn 1958);
+ * for integral causality the loop of Frisk et al. (2012): M+ of the rows, then the
+ * under-determined part of M+ with differentiation equations reaching their integrated
+ * variable only, whose unknowns cannot be had without differentiating: rows holding one are
+ * dropped, until none is left. Sensor placement asks this question thousands of times. */
+typedef struct DM {
+    int nr, nc;
+    int *rptr, *ridx;   /* full incidence, row -> columns */
+    int *rptr2, *ridx2; /* reduced incidence (integral causality) */
+    int *cptr2, *cidx2; /* reduced incidence, column -> rows */
+    int *r2c, *c2r, *cpar, *queue, *cols;
+    int *seen_r, *seen_c, stamp_r, stamp_c;
+    unsigned char *g, *bad;
+} DM;
+
+static int *dm_copy(const int *a, int n) {
+    int *p = (int *)xcalloc((size_t)n, sizeof(int));
+    if (n) memcpy(p, a, sizeof(int) * (size_t)n);
+    return p;
+}
+
+void dm_free(DM *D) {
+    if (!D) return;
+    free(D->rptr); free(D->ridx); free(D->rptr2); free(D->ridx2); free(D->cptr2); free(D->cidx2);
+    free(D->r2c); free(D->c2r); free(D->cpar); free(D->queue); free(D->cols);
+    free(D->seen_r); free(D->seen_c); free(D->g); free(D->bad);
+    free(D);
+}
+
+DM *dm_new(int nr, int nc, const int *rptr, const int *ridx, const int *rptr2, const int *ridx2) {
+    DM *D = (DM *)xcalloc(1, sizeof(DM));
+    int i, k;
+    D->nr = nr;
+    D->nc = nc;
+    D->rptr = dm_copy(rptr, nr + 1);
+    D->ridx = dm_copy(ridx, rptr[nr]);
+    D->rptr2 = dm_copy(rptr2, nr + 1);
+    D->ridx2 = dm_copy(ridx2, rptr2[nr]);
+    D->cptr2 = (int *)xcalloc((size_t)nc + 1, sizeof(int));
+    D->cidx2 = (int *)xcalloc((size_t)rptr2[nr], sizeof(int));
+    for (k = 0; k < rptr2[nr]; k++) D->cptr2[ridx2[k] + 1]++;
+    for (i = 0; i < nc; i++) D->cptr2[i + 1] += D->cptr2[i];
+    {
+        int *fill = dm_copy(D->cptr2, nc + 1);
+        for (i = 0; i < nr; i++)
+            for (k = rptr2[i]; k < rptr2[i + 1]; k++) D->cidx2[fill[ridx2[k]]++] = i;
+        free(fill);
+    }
+    D->r2c = (int *)xcalloc((size_t)nr, sizeof(int));
+    D->c2r = (int *)xcalloc((size_t)nc, sizeof(int));
+    D->cpar = (int *)xcalloc((size_t)nc, sizeof(int));
+    D->queue = (int *)xcalloc((size_t)(nr + nc) + 1, sizeof(int));
+    D->cols = (int *)xcalloc((size_t)nc + 1, sizeof(int));
+    D->seen_r = (int *)xcalloc((size_t)nr, sizeof(int));
+    D->seen_c = (int *)xcalloc((size_t)nc, sizeof(int));
+    D->g = (unsigned char *)xcalloc((size_t)nr, 1);
+    D->bad = (unsigned char *)xcalloc((size_t)nc, 1);
+    return D;
+}
+
+static inline int dm_new_stamp_r(DM *D) {
+    if (++D->stamp_r == 0x7fffffff) { memset(D->seen_r, 0, sizeof(int) * (size_t)D->nr); D->stamp_r = 1; }
+    return D->stamp_r;
+}
+
+static inline int dm_new_stamp_c(DM *D) {
+    if (++D->stamp_c == 0x7fffffff) { memset(D->seen_c, 0, sizeof(int) * (size_t)D->nc); D->stamp_c = 1; }
+    return D->stamp_c;
+}
+
+/* A maximum matching of the member rows (D->g) onto their columns of (ptr, idx). */
+static void dm_match(DM *D, const int *ptr, const int *idx) {
+    int nr = D->nr, i, k;
+    for (i = 0; i < nr; i++) {
+        if (!D->g[i]) continue;
+        D->r2c[i] = -1;
+        for (k = ptr[i]; k < ptr[i + 1]; k++) D->c2r[idx[k]] = -1;
+    }
+    for (i = 0; i < nr; i++) { /* greedy start */
+        if (!D->g[i]) continue;
+        for (k = ptr[i]; k < ptr[i + 1]; k++) {
+            int c = idx[k];
+            if (D->c2r[c] < 0) { D->c2r[c] = i; D->r2c[i] = c; break; }
+        }
+    }
+    for (i = 0; i < nr; i++) { /* one breadth-first augmenting search per free row */
+        int head = 0, tail = 0, sc, found = -1;
+        if (!D->g[i] || D->r2c[i] >= 0) continue;
+        sc = dm_new_stamp_c(D);
+        D->queue[tail++] = i;
+        while (head < tail && found < 0) {
+            int r = D->queue[head++];
+            for (k = ptr[r]; k < ptr[r + 1]; k++) {
+                int c = idx[k];
+                if (D->seen_c[c] == sc) continue;
+                D->seen_c[c] = sc;
+                D->cpar[c] = r;
+                if (D->c2r[c] < 0) { found = c; break; }
+                D->queue[tail++] = D->c2r[c];
+            }
+        }
+        if (found >= 0) { /* flip the path back to the free row */
+            int c = found;
+            for (;;) {
+                int r = D->cpar[c], prev = D->r2c[r];
+                D->r2c[r] = c;
+                D->c2r[c] = r;
+                if (prev < 0) break;
+                c = prev;
+            }
+        }
+    }
+}
+
+/* M+ of the member rows on the full incidence: D->g becomes M+ (rows reached by alternating
+ * paths from the free rows). Returns its number of rows. */
+static int dm_plus_mixed(DM *D) {
+    int nr = D->nr, i, k, top = 0, n = 0, sr, sc;
+    dm_match(D, D->rptr, D->ridx);
+    sr = dm_new_stamp_r(D);
+    sc = dm_new_stamp_c(D);
+    for (i = 0; i < nr; i++)
+        if (D->g[i] && D->r2c[i] < 0) { D->seen_r[i] = sr; D->queue[top++] = i; }
+    while (top) {
+        int r = D->queue[--top];
+        for (k = D->rptr[r]; k < D->rptr[r + 1]; k++) {
+            int c = D->ridx[k], r2;
+            if (D->seen_c[c] == sc) continue;
+            D->seen_c[c] = sc;
+            r2 = D->c2r[c];
+            if (r2 >= 0 && D->seen_r[r2] != sr) { D->seen_r[r2] = sr; D->queue[top++] = r2; }
+        }
+    }
+    for (i = 0; i < nr; i++) {
+        D->g[i] = (unsigned char)(D->g[i] && D->seen_r[i] == sr);
+        n += D->g[i];
+    }
+    return n;
+}
+
+/* in: rows (0/1 per row); causality 0 mixed, 1 integral; out: the rows of M+ (0/1).
+ * Returns the number of rows of M+. */
+int dm_plus(DM *D, const unsigned char *in, int causality, unsigned char *out) {
+    int nr = D->nr, i, k, n;
+    memcpy(D->g, in, (size_t)nr);
+    for (;;) {
+        int ncols = 0, top = 0, any_bad = 0, sr, sc;
+        n = dm_plus_mixed(D);
+        if (causality == 0 || n == 0) break;
+        dm_match(D, D->rptr2, D->ridx2);
+        /* free columns of the reduced incidence, then alternating paths column -> row -> column */
+        sr = dm_new_stamp_r(D);
+        sc = dm_new_stamp_c(D);
+        for (i = 0; i < nr; i++) {
+            if (!D->g[i]) continue;
+            for (k = D->rptr2[i]; k < D->rptr2[i + 1]; k++) {
+                int c = D->ridx2[k];
+                if (D->seen_c[c] == sc) continue;
+                D->seen_c[c] = sc;
+                D->cols[ncols++] = c;
+            }
+        }
+        sc = dm_new_stamp_c(D);
+        for (k = 0; k < ncols; k++) {
+            int c = D->cols[k];
+            D->bad[c] = 0;
+            if (D->c2r[c] < 0) { D->seen_c[c] = sc; D->queue[top++] = c; }
+        }
+        while (top) {
+            int c = D->queue[--top];
+            for (k = D->cptr2[c]; k < D->cptr2[c + 1]; k++) {
+                int r = D->cidx2[k], c2;
+                if (!D->g[r] || D->seen_r[r] == sr) continue;
+                D->seen_r[r] = sr;
+                c2 = D->r2c[r];
+                if (c2 >= 0 && D->seen_c[c2] != sc) { D->seen_c[c2] = sc; D->queue[top++] = c2; }
+            }
+        }
+        for (k = 0; k < ncols; k++)
+            if (D->seen_c[D->cols[k]] == sc) { D->bad[D->cols[k]] = 1; any_bad = 1; }
+        if (!any_bad) break;
+        for (i = 0; i < nr; i++) {
+            if (!D->g[i]) continue;
+            for (k = D->rptr[i]; k < D->rptr[i + 1]; k++) {
+                int c = D->ridx[k];
+                if (D->seen_c[c] == sc && D->bad[c]) { D->g[i] = 0; break; }
+            }
+        }
+    }
+    memcpy(out, D->g, (size_t)nr);
+    return n;
+}

@@ -128,6 +128,11 @@ def _declare(lib: ctypes.CDLL) -> None:
         _u64p,
         ctypes.POINTER(ctypes.c_double),
     ]
+    lib.dm_new.restype = vp
+    lib.dm_new.argtypes = [ctypes.c_int, ctypes.c_int, _intp, _intp, _intp, _intp]
+    lib.dm_free.argtypes = [vp]
+    lib.dm_plus.restype = ctypes.c_int
+    lib.dm_plus.argtypes = [vp, ctypes.c_char_p, ctypes.c_int, ctypes.c_char_p]
 
 
 def library(words: int = 1) -> ctypes.CDLL | None:
@@ -151,6 +156,48 @@ def status() -> str:
 
 def _ints(values: Sequence[int]) -> ctypes.Array:
     return (ctypes.c_int * max(1, len(values)))(*values)
+
+
+def _csr(rows: Sequence[Sequence[int]]) -> tuple[ctypes.Array, ctypes.Array]:
+    ptr = [0]
+    idx: list[int] = []
+    for cols in rows:
+        idx.extend(cols)
+        ptr.append(len(idx))
+    return _ints(ptr), _ints(idx)
+
+
+class NativePlus:
+    """The compiled over-determined part M+ of row subsets of one model (``dm_plus``).
+
+    Parameters
+    ----------
+    n_cols : int
+        Number of unknowns.
+    full, reduced : sequence of sequence of int
+        Columns of every row: the model's incidence, and the one of integral causality in
+        which a differentiation equation reaches only its integrated variable.
+    """
+
+    def __init__(self, n_cols: int, full: Sequence[Sequence[int]], reduced: Sequence[Sequence[int]]) -> None:
+        lib = library(1)
+        if lib is None:
+            raise RuntimeError(status())
+        self.lib = lib
+        self.n = len(full)
+        self._handle = lib.dm_new(self.n, max(1, n_cols), *_csr(full), *_csr(reduced))
+        self._out = ctypes.create_string_buffer(max(1, self.n))
+
+    def __del__(self) -> None:
+        h = getattr(self, "_handle", None)
+        if h:
+            self.lib.dm_free(h)
+            self._handle = None
+
+    def plus(self, rows: bytes, integral: bool) -> bytes:
+        """M+ of the rows marked 1 in ``rows`` (one byte per row), as the same kind of mask."""
+        self.lib.dm_plus(self._handle, rows, 1 if integral else 0, self._out)
+        return self._out.raw[: self.n]
 
 
 class NativeSearch:

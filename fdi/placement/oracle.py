@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from typing import Any
 
-from ..diagnosability import overdetermined_rows
+from ..diagnosability import OverdeterminedPart
 from ..errors import AnalysisError, SolverError
 from ..model.structural import StructuralModel
 from ..mso.smallest import NODE_LIMIT, SmallestMSOSearch
@@ -49,6 +49,9 @@ class PlacementOracle:
         self.sensor_row = {c.variable: n + k for k, c in enumerate(self.candidates)}
         self.base_rows = frozenset(range(n))
         self.node_limit = node_limit
+        #: M+ of row subsets of ``full`` (compiled when a C compiler is available)
+        self.plus = OverdeterminedPart(self.full)
+        self._detected: dict[tuple[str, frozenset[str], str], frozenset[str]] = {}
         self._memo: dict[tuple[Requirement, frozenset[str], str], bool] = {}
         self._search: SmallestMSOSearch | None = None
         #: valid MSOs found so far: (rows, sensors used); each serves many requirements
@@ -76,9 +79,22 @@ class PlacementOracle:
             )
         return self._memo[key]
 
+    def detected(self, decoupled: str, sensors: frozenset[str], basis: str) -> frozenset[str]:
+        """Faults detectable on a structural basis in ``M + sensors`` without the equations of
+        ``decoupled`` (all faults isolable from it; one DM test serves every requirement
+        ``f|decoupled``)."""
+        key = (decoupled, sensors, basis)
+        got = self._detected.get(key)
+        if got is None:
+            plus = self.plus(self.rows(Requirement("", decoupled), sensors), basis)  # type: ignore[arg-type]
+            got = frozenset(
+                f for f, rows in self.model.fault_equations.items() if any(r in plus for r in rows)
+            )
+            self._detected[key] = got
+        return got
+
     def _structural(self, req: Requirement, sensors: frozenset[str], basis: str) -> bool:
-        plus = overdetermined_rows(self.full, self.rows(req, sensors), basis)  # type: ignore[arg-type]
-        return any(r in plus for r in self.fault_rows(req.fault))
+        return req.fault in self.detected(req.decoupled, sensors, basis)
 
     def _serves(self, rows: frozenset[int], req: Requirement) -> bool:
         if not rows & self.fault_rows(req.fault):
@@ -159,7 +175,7 @@ def requirement_family(oracle: PlacementOracle, req: Requirement, basis: Basis) 
     if basis == "realizable":
         return oracle.realizable_family(req)
     universe = [c.variable for c in oracle.candidates]
-    plus = overdetermined_rows(oracle.full, oracle.rows(req, ()), basis)
+    plus = oracle.plus(oracle.rows(req, ()), basis)
     inside = {v for r in plus for v in oracle.full.equations[r].unknowns}
     outside = [x for x in universe if x not in inside]
     if basis == "mixed":

@@ -6,9 +6,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..diagnosability import isolability, overdetermined_rows
 from .oracle import PlacementOracle
-from .requirements import Requirement, SensorCandidate, add_sensors
+from .requirements import Requirement, SensorCandidate
 from .sets import cost_of
 
 
@@ -214,13 +213,17 @@ class SetEvaluator:
         self._cache: dict[frozenset[str], dict[str, tuple[tuple[str, ...], int]]] = {}
 
     def of(self, sensors: frozenset[str]) -> dict[str, tuple[tuple[str, ...], int]]:
+        """Per causality: the detectable faults and the number of isolable ordered pairs of
+        the model with ``sensors`` (the same as :func:`~fdi.diagnosability.isolability` of
+        :func:`~fdi.placement.add_sensors`, from the oracle's cached DM tests)."""
         if sensors not in self._cache:
-            m = add_sensors(self.oracle.model, sorted(sensors))
+            o = self.oracle
+            faults = o.model.faults
             out = {}
             for c in ("mixed", "int"):
-                plus = overdetermined_rows(m, causality=c)
-                det = tuple(f for f in m.faults if any(r in plus for r in m.fault_equations[f]))
-                out[c] = (det, isolability(m, causality=c).n_isolable_pairs)
+                found = o.detected("", sensors, c)
+                pairs = sum(len(o.detected(g, sensors, c) - {g}) for g in faults)
+                out[c] = (tuple(f for f in faults if f in found), pairs)
             self._cache[sensors] = out
         return self._cache[sensors]
 
