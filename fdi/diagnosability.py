@@ -141,6 +141,8 @@ class OverdeterminedPart:
     def __init__(self, model: StructuralModel, *, core: str = "auto") -> None:
         self.model = model
         self._native: Any = None
+        self._valid: Any = None
+        self._core = core
         if core != "python":
             from .mso import native
 
@@ -164,8 +166,73 @@ class OverdeterminedPart:
         if rows is not None:
             for r in rows:
                 mask[r] = 1
-        out = self._native.plus(bytes(mask), causality == "int")
+        out = self._native.plus(bytes(mask), 1 if causality == "int" else 0)
         return frozenset(np.flatnonzero(np.frombuffer(out, dtype=np.uint8)).tolist())
+
+    def valid(self, rows: Iterable[int] | None = None) -> frozenset[int]:
+        """:func:`valid_overdetermined_rows` of ``rows`` (compiled when available)."""
+        if self._native is None:
+            return valid_overdetermined_rows(self.model, rows)
+        if self._valid is None:
+            from .mso import native
+
+            self._valid = native.NativePlus(
+                self.model.n_unknowns, self.model.eq_vars, valid_edges(self.model)
+            )
+        n = self.model.n_equations
+        mask = bytearray(n) if rows is not None else bytearray(b"\x01" * n)
+        if rows is not None:
+            for r in rows:
+                mask[r] = 1
+        out = self._valid.plus(bytes(mask), 2)
+        return frozenset(np.flatnonzero(np.frombuffer(out, dtype=np.uint8)).tolist())
+
+
+def valid_edges(model: StructuralModel) -> list[tuple[int, ...]]:
+    """The edges a valid residual generator may match on: var_s edges, and a differentiation
+    equation to its integrated variable only (:class:`fdi.mso.SmallestMSOSearch`, ``valid_only``)."""
+    vi = model.var_index
+    out = []
+    for i, e in enumerate(model.equations):
+        dx = vi[e.derivative_of[1]] if e.derivative_of else -1
+        out.append(tuple(c for c in model.eq_vars[i] if c in model.eq_solvable[i] and c != dx))
+    return out
+
+
+def valid_overdetermined_rows(model: StructuralModel, rows: Iterable[int] | None = None) -> frozenset[int]:
+    """Rows that an MSO with a valid residual generator inside ``rows`` can hold (a superset).
+
+    A valid generator is an MSO ``T`` with a residual equation ``r`` such that ``T - r`` is
+    perfectly matched onto the unknowns of ``T`` on :func:`valid_edges` only. The loop of
+    integral causality, run on the valid edges, keeps every such ``T``: ``T`` is a PSO set, so
+    it lies in M+ of the rows; an unknown of ``T`` is matched to a row of ``T - r`` on a valid
+    edge, so no unknown of ``T`` lies in the under-determined part of the valid edges (every
+    nonempty row set of that part has more valid neighbours in it than rows, which the
+    perfect matching of ``T - r`` excludes), and none is an unknown that no valid edge of the
+    rows reaches. Rows holding such an unknown are dropped and the loop repeats. A fault
+    outside the result has no valid residual generator: a cheap refusal before the integer
+    program of the realizable basis.
+
+    Examples
+    --------
+    >>> from fdi.model.structural import Equation, StructuralModel
+    >>> m = StructuralModel((Equation("e1", ("x",), solvable=()), Equation("e2", ("x",))))
+    >>> sorted(valid_overdetermined_rows(m)), sorted(overdetermined_rows(m))
+    ([], [0, 1])
+    """
+    valid = valid_edges(model)
+    full = model.eq_vars
+    g = set(range(model.n_equations) if rows is None else rows)
+    while True:
+        g = set(_dm_rows(model, g, full)["plus"])
+        if not g:
+            return frozenset()
+        dm = _dm_rows(model, g, valid)
+        uncovered = {c for r in g for c in full[r]} - {c for r in g for c in valid[r]}
+        bad = set(dm["minus_cols"]) | uncovered
+        if not bad:
+            return frozenset(g)
+        g = {r for r in g if not any(c in bad for c in full[r])}
 
 
 def _x_col(model: StructuralModel, r: int) -> int:

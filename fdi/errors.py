@@ -46,6 +46,11 @@ class AnalysisError(TestbedError, ValueError):
     """A structural algorithm was given input it cannot handle."""
 
 
+class BudgetError(AnalysisError):
+    """A search reached its stated budget (steps or seconds) before it finished; what it found
+    so far is reported with it."""
+
+
 class SolverError(TestbedError, RuntimeError):
     """A numerical residual generator cannot be built or evaluated."""
 

@@ -1333,8 +1333,9 @@ static int dm_plus_mixed(DM *D) {
     return n;
 }
 
-/* in: rows (0/1 per row); causality 0 mixed, 1 integral; out: the rows of M+ (0/1).
- * Returns the number of rows of M+. */
+/* in: rows (0/1 per row); causality 0 mixed, 1 integral, 2 strict (as 1, and an unknown that
+ * no reduced edge of the rows reaches is bad as well); out: the rows of M+ (0/1). Returns the
+ * number of rows of M+. */
 int dm_plus(DM *D, const unsigned char *in, int causality, unsigned char *out) {
     int nr = D->nr, i, k, n;
     memcpy(D->g, in, (size_t)nr);
@@ -1343,8 +1344,10 @@ int dm_plus(DM *D, const unsigned char *in, int causality, unsigned char *out) {
         n = dm_plus_mixed(D);
         if (causality == 0 || n == 0) break;
         dm_match(D, D->rptr2, D->ridx2);
-        /* free columns of the reduced incidence, then alternating paths column -> row -> column */
-        sr = dm_new_stamp_r(D);
+        for (i = 0; i < nr; i++) /* every unknown of the rows starts good */
+            if (D->g[i])
+                for (k = D->rptr[i]; k < D->rptr[i + 1]; k++) D->bad[D->ridx[k]] = 0;
+        /* the unknowns of the reduced incidence of the rows */
         sc = dm_new_stamp_c(D);
         for (i = 0; i < nr; i++) {
             if (!D->g[i]) continue;
@@ -1355,10 +1358,17 @@ int dm_plus(DM *D, const unsigned char *in, int causality, unsigned char *out) {
                 D->cols[ncols++] = c;
             }
         }
+        if (causality == 2) /* an unknown no reduced edge reaches can never be matched */
+            for (i = 0; i < nr; i++)
+                if (D->g[i])
+                    for (k = D->rptr[i]; k < D->rptr[i + 1]; k++)
+                        if (D->seen_c[D->ridx[k]] != sc) { D->bad[D->ridx[k]] = 1; any_bad = 1; }
+        /* the under-determined part: alternating paths column -> row -> column from the free
+         * columns of the reduced matching */
+        sr = dm_new_stamp_r(D);
         sc = dm_new_stamp_c(D);
         for (k = 0; k < ncols; k++) {
             int c = D->cols[k];
-            D->bad[c] = 0;
             if (D->c2r[c] < 0) { D->seen_c[c] = sc; D->queue[top++] = c; }
         }
         while (top) {
@@ -1376,10 +1386,8 @@ int dm_plus(DM *D, const unsigned char *in, int causality, unsigned char *out) {
         if (!any_bad) break;
         for (i = 0; i < nr; i++) {
             if (!D->g[i]) continue;
-            for (k = D->rptr[i]; k < D->rptr[i + 1]; k++) {
-                int c = D->ridx[k];
-                if (D->seen_c[c] == sc && D->bad[c]) { D->g[i] = 0; break; }
-            }
+            for (k = D->rptr[i]; k < D->rptr[i + 1]; k++)
+                if (D->bad[D->ridx[k]]) { D->g[i] = 0; break; }
         }
     }
     memcpy(out, D->g, (size_t)nr);

@@ -194,9 +194,12 @@ class NativePlus:
             self.lib.dm_free(h)
             self._handle = None
 
-    def plus(self, rows: bytes, integral: bool) -> bytes:
-        """M+ of the rows marked 1 in ``rows`` (one byte per row), as the same kind of mask."""
-        self.lib.dm_plus(self._handle, rows, 1 if integral else 0, self._out)
+    def plus(self, rows: bytes, mode: int) -> bytes:
+        """M+ of the rows marked 1 in ``rows`` (one byte per row), as the same kind of mask.
+
+        ``mode`` 0 is mixed causality, 1 integral (the reduced incidence's under-determined
+        unknowns are dropped), 2 as 1 and an unknown no reduced edge reaches is dropped too."""
+        self.lib.dm_plus(self._handle, rows, int(mode), self._out)
         return self._out.raw[: self.n]
 
 

@@ -11,11 +11,12 @@ constraints", IEEE Trans. SMC-A 42(5), 2012 (integral causality).
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterable, Sequence
 from typing import Any
 
 from ..diagnosability import OverdeterminedPart
-from ..errors import AnalysisError, SolverError
+from ..errors import AnalysisError, BudgetError, SolverError
 from ..model.structural import StructuralModel
 from ..mso.smallest import NODE_LIMIT, SmallestMSOSearch
 from .requirements import Basis, Requirement, SensorCandidate, add_sensors
@@ -32,6 +33,12 @@ class PlacementOracle:
     node_limit : int
         Branch-and-bound nodes per ILP solve of the realizable basis (deterministic; reaching
         it is an error, never a silent "no valid generator").
+
+    Attributes
+    ----------
+    steps : int
+        Decisions computed so far (a DM test or an ILP solve each; cached answers are free):
+        the unit of the deterministic budget of :func:`~fdi.placement.sensor_placement`.
     """
 
     def __init__(
@@ -58,6 +65,29 @@ class PlacementOracle:
         self.valid_msos: list[tuple[frozenset[int], frozenset[str]]] = []
         self._failed: dict[Requirement, list[frozenset[str]]] = {}
         self.ilp_solves = 0
+        self.steps = 0
+        self._max_steps: int | None = None
+        self._deadline: float | None = None
+        self._budget_text = ""
+
+    def set_budget(self, max_steps: int | None = None, max_seconds: float | None = None) -> None:
+        """Stop with :class:`~fdi.errors.BudgetError` after ``max_steps`` more steps or
+        ``max_seconds`` more seconds of wall time (None: no bound; both None lifts it)."""
+        self._max_steps = None if max_steps is None else self.steps + int(max_steps)
+        self._deadline = None if max_seconds is None else time.perf_counter() + float(max_seconds)
+        parts = ([f"{max_steps} steps"] if max_steps is not None else []) + (
+            [f"{max_seconds:.3g} s"] if max_seconds is not None else []
+        )
+        self._budget_text = " or ".join(parts)
+
+    def step(self) -> None:
+        """Count one decision about to be computed, or raise :class:`~fdi.errors.BudgetError`
+        (and count nothing) when the budget is spent."""
+        if (self._max_steps is not None and self.steps >= self._max_steps) or (
+            self._deadline is not None and time.perf_counter() >= self._deadline
+        ):
+            raise BudgetError(f"the search reached its budget of {self._budget_text}")
+        self.steps += 1
 
     def fault_rows(self, fault: str) -> frozenset[int]:
         return frozenset(self.model.fault_equations[fault])
@@ -82,11 +112,14 @@ class PlacementOracle:
     def detected(self, decoupled: str, sensors: frozenset[str], basis: str) -> frozenset[str]:
         """Faults detectable on a structural basis in ``M + sensors`` without the equations of
         ``decoupled`` (all faults isolable from it; one DM test serves every requirement
-        ``f|decoupled``)."""
+        ``f|decoupled``). Basis ``"valid"`` is the necessary condition of a valid residual
+        generator (:func:`~fdi.diagnosability.valid_overdetermined_rows`)."""
         key = (decoupled, sensors, basis)
         got = self._detected.get(key)
         if got is None:
-            plus = self.plus(self.rows(Requirement("", decoupled), sensors), basis)  # type: ignore[arg-type]
+            self.step()
+            rows = self.rows(Requirement("", decoupled), sensors)
+            plus = self.plus.valid(rows) if basis == "valid" else self.plus(rows, basis)  # type: ignore[arg-type]
             got = frozenset(
                 f for f, rows in self.model.fault_equations.items() if any(r in plus for r in rows)
             )
@@ -107,8 +140,8 @@ class PlacementOracle:
                 return True
         if any(sensors <= bad for bad in self._failed.get(req, ())):
             return False
-        if not self._structural(req, sensors, "int"):
-            return False  # a valid generator is integrally causal
+        if not self._structural(req, sensors, "valid"):
+            return False  # no MSO with a valid matching can hold a fault row
         if self._search is None:
             self._search = SmallestMSOSearch(self.full, valid_only=True, node_limit=self.node_limit)
         forbid = set(self.full.fault_equations.get(req.decoupled, ())) if req.decoupled else set()
@@ -122,6 +155,7 @@ class PlacementOracle:
 
     def _solve(self, search: SmallestMSOSearch, req: Requirement, **kw: Any) -> Any:
         """One ILP solve; reaching the node limit is an error, never a silent "infeasible"."""
+        self.step()
         self.ilp_solves += 1
         try:
             return search.solve(**kw)
@@ -144,7 +178,7 @@ class PlacementOracle:
         (a sensor costs more than any number of model rows); a no-good cut on its sensors
         excludes it and its supersets, and the program is solved again until infeasible.
         """
-        if not self._structural(req, frozenset(self.sensor_row), "int"):
+        if not self._structural(req, frozenset(self.sensor_row), "valid"):
             return ()
         if self.holds(req, (), "realizable"):
             return (frozenset(),)
@@ -175,6 +209,7 @@ def requirement_family(oracle: PlacementOracle, req: Requirement, basis: Basis) 
     if basis == "realizable":
         return oracle.realizable_family(req)
     universe = [c.variable for c in oracle.candidates]
+    oracle.step()
     plus = oracle.plus(oracle.rows(req, ()), basis)
     inside = {v for r in plus for v in oracle.full.equations[r].unknowns}
     outside = [x for x in universe if x not in inside]

@@ -121,7 +121,11 @@ class SensorPlacement:
     baseline : dict
         Detectable faults and isolable pairs of the model as it is, per causality.
     stats : dict
-        Seconds, ILP solves, predicate evaluations.
+        Seconds, steps (DM tests and ILP solves), ILP solves, families computed; after a
+        budget stop also ``cost_lower_bound``, a cost below which no unlisted set exists.
+    stopped : str
+        Empty when the search finished; else why it stopped (its budget), with ``sets`` the
+        sets accepted until then.
     """
 
     model: str
@@ -135,6 +139,7 @@ class SensorPlacement:
     complete: bool
     baseline: Mapping[str, Any] = field(default_factory=dict)
     stats: Mapping[str, Any] = field(default_factory=dict)
+    stopped: str = ""
 
     @property
     def sensor_sets(self) -> list[frozenset[str]]:
@@ -154,6 +159,7 @@ class SensorPlacement:
             "baseline": dict(self.baseline),
             "sets": [s.to_dict() for s in self.sets],
             "stats": dict(self.stats),
+            "stopped": self.stopped or None,
         }
 
     def summary(self, *, max_sets: int = 20) -> str:
@@ -164,9 +170,16 @@ class SensorPlacement:
             f"sensor placement for {self.goal} ({self.basis}): {len(self.candidates)} candidate locations, "
             f"{n_det} faults to make detectable, {len(req) - n_det} fault pairs to make isolable"
         ]
+        if self.stopped:
+            bound = self.stats.get("cost_lower_bound")
+            lines.append(
+                f"  STOPPED: {self.stopped}; the {len(self.sets)} set(s) below are the ones found so far"
+                + (f", and any other minimal set costs at least {bound:g}" if bound is not None else "")
+                + f" ({len(self.requirements)} requirements listed so far)"
+            )
         if self.unreachable:
             lines.append(f"  out of reach with these candidates: {_labels(self.unreachable)}")
-        if not req:
+        if not req and not self.stopped:
             lines.append("  nothing to add: the model already meets the goal")
             return "\n".join(lines)
         more = "" if self.complete else " (more exist)"

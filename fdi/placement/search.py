@@ -9,10 +9,10 @@ M. Krysander and E. Frisk, "Sensor placement for fault diagnosis", IEEE Trans. S
 from __future__ import annotations
 
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import replace
 
-from ..errors import AnalysisError
+from ..errors import AnalysisError, BudgetError
 from ..model.structural import StructuralModel
 from ..progress import progress_bar
 from .oracle import PlacementOracle, requirement_family
@@ -58,6 +58,8 @@ def sensor_placement(
     check_realizable: bool = True,
     oracle: PlacementOracle | None = None,
     progress: bool = False,
+    max_steps: int | None = None,
+    max_seconds: float | None = None,
 ) -> SensorPlacement:
     """Minimal sets of new sensors that meet a detectability or isolability goal.
 
@@ -85,7 +87,17 @@ def sensor_placement(
     oracle : PlacementOracle, optional
         Reuse cached decisions between calls on the same model and candidates.
     progress : bool
-        Show a progress bar over the requirements.
+        Show progress on stderr (a bar on a terminal, a plain line every 10 s elsewhere) when
+        the search takes more than two seconds.
+    max_steps : int, optional
+        Budget of the search in steps (:attr:`PlacementOracle.steps`: a DM test or an ILP
+        solve each), deterministic on any machine.
+    max_seconds : float, optional
+        Budget of the search in seconds of wall time (for interactive use; the answer then
+        depends on the machine). At either budget the search stops and the result holds the
+        sets accepted so far (each minimal, cheapest first), ``complete=False``, ``stopped``
+        saying why, and ``stats["cost_lower_bound"]``: no set not listed costs less. The
+        sets found are evaluated after the budget (a bounded amount of work).
 
     Returns
     -------
@@ -94,7 +106,7 @@ def sensor_placement(
     Raises
     ------
     AnalysisError
-        For a bad candidate, fault, pair, goal or basis.
+        For a bad candidate, fault, pair, goal, basis or budget.
 
     Examples
     --------
@@ -107,21 +119,47 @@ def sensor_placement(
         raise AnalysisError(f"unknown basis '{basis}'; use one of {', '.join(BASES)}")
     if objective not in ("all", "cheapest"):
         raise AnalysisError(f"unknown objective '{objective}'; use all or cheapest")
+    if max_steps is not None and max_steps < 0:
+        raise AnalysisError(f"max_steps must be >= 0, got {max_steps}")
+    if max_seconds is not None and not max_seconds >= 0:
+        raise AnalysisError(f"max_seconds must be >= 0, got {max_seconds}")
     t0 = time.perf_counter()
     cands = sensor_candidates(model, candidates)
     if oracle is None or oracle.model is not model or oracle.candidates != cands:
         oracle = PlacementOracle(model, cands)
-    reqs = requirements(model, goal, faults=faults, pairs=pairs)
-    solves0 = oracle.ilp_solves
+    solves0, steps0 = oracle.ilp_solves, oracle.steps  # steps of the search, not of the evaluation
     everything = frozenset(oracle.cost)
-    bar = progress_bar(reqs, desc=f"placement ({basis})", delay=2.0, disable=not progress, leave=False)
-    pending = tuple(r for r in bar if not oracle.holds(r, (), basis))
-    unreachable = tuple(r for r in pending if not oracle.holds(r, everything, basis))
-    active = [r for r in pending if r not in unreachable]
     families: dict[Requirement, tuple[frozenset[str], ...]] = {}
-    # mixed families are cheap (few singletons outside M+), a realizable one costs an ILP per member
-    batch = {"mixed": len(active), "int": 8, "realizable": 3}[basis]
-    sets, complete = _lazy_covers(oracle, active, basis, families, objective, limit, batch, progress)
+    pending: list[Requirement] = []
+    unreachable: list[Requirement] = []
+    sets: list[frozenset[str]] = []
+    complete = False
+    stopped = ""
+    state: dict[str, float] = {}
+    oracle.set_budget(max_steps, max_seconds)
+    try:
+        for r in _requirements(oracle, goal, basis, faults, pairs, progress):
+            if not oracle.holds(r, (), basis):
+                pending.append(r)
+        bar = progress_bar(
+            pending, desc=f"placement ({basis}): reachable", delay=2.0, disable=not progress, leave=False
+        )
+        for r in bar:
+            if not oracle.holds(r, everything, basis):
+                unreachable.append(r)
+        out_of_reach = set(unreachable)
+        active = [r for r in pending if r not in out_of_reach]
+        # mixed families are cheap (few singletons outside M+), a realizable one costs an ILP per member
+        batch = {"mixed": len(active), "int": 8, "realizable": 3}[basis]
+        complete = _lazy_covers(
+            oracle, active, basis, families, objective, limit, batch, progress, sets, state
+        )
+    except BudgetError as exc:
+        stopped = f"{exc} after {time.perf_counter() - t0:.1f} s"
+    finally:
+        oracle.set_budget()
+    search_steps = oracle.steps - steps0
+    active = [r for r in pending if r not in set(unreachable)]
     ev = SetEvaluator(oracle)
     out = []
     for s in sets:
@@ -140,26 +178,74 @@ def sensor_placement(
             rep = replace(rep, realizable=not unserved, served=len(active) - len(unserved), unserved=unserved)
         out.append(rep)
     base = ev.of(frozenset())
+    stats: dict[str, float | int] = {
+        "seconds": round(time.perf_counter() - t0, 3),
+        "steps": search_steps,
+        "ilp_solves": oracle.ilp_solves - solves0,
+        "families_computed": len(families),
+    }
+    if stopped and "bound" in state:
+        stats["cost_lower_bound"] = state["bound"]
     return SensorPlacement(
         model=model.name,
         goal=goal,
         basis=basis,
         candidates=cands,
-        requirements=pending,
-        unreachable=unreachable,
+        requirements=tuple(pending),
+        unreachable=tuple(unreachable),
         families={r: tuple(tuple(sorted(t)) for t in f) for r, f in families.items()},
         sets=tuple(out),
-        complete=complete,
+        complete=complete and not stopped,
         baseline={
             "faults": len(model.faults),
             **{c: {"detectable": list(v[0]), "isolable_pairs": v[1]} for c, v in base.items()},
         },
-        stats={
-            "seconds": round(time.perf_counter() - t0, 3),
-            "ilp_solves": oracle.ilp_solves - solves0,
-            "families_computed": len(families),
-        },
+        stats=stats,
+        stopped=stopped,
     )
+
+
+def _requirements(
+    oracle: PlacementOracle,
+    goal: Goal,
+    basis: Basis,
+    faults: Iterable[str] | None,
+    pairs: Iterable[tuple[str, str]] | None,
+    progress: bool,
+) -> Iterator[Requirement]:
+    """The requirements of the goal, in the order of :func:`requirements`, with a progress bar.
+
+    On a structural basis with every pair of the faults (the default), the isolation
+    requirements that the model already meets are skipped without being listed: one DM test
+    per decoupled fault decides all of its pairs, so a model with thousands of faults never
+    builds its millions of pairs."""
+    model = oracle.model
+    if basis == "realizable" or goal != "isolability" or pairs is not None:
+        reqs = requirements(model, goal, faults=faults, pairs=pairs)
+        yield from progress_bar(
+            reqs, desc=f"placement ({basis}): requirements", delay=2.0, disable=not progress, leave=False
+        )
+        return
+    det = requirements(model, "detectability", faults=faults)
+    yield from det
+    fs = [r.fault for r in det]
+    bar = progress_bar(
+        fs,
+        desc=f"placement ({basis}): requirements",
+        unit=" faults",
+        delay=2.0,
+        disable=not progress,
+        leave=False,
+    )
+    by_fault: dict[str, list[Requirement]] = {f: [] for f in fs}
+    for g in bar:
+        found = oracle.detected(g, frozenset(), basis)
+        for f in fs:
+            if f != g and f not in found:
+                by_fault[f].append(Requirement(f, g))
+    order = {f: k for k, f in enumerate(fs)}
+    for f in fs:
+        yield from sorted(by_fault[f], key=lambda r: order[r.decoupled])
 
 
 def _lazy_covers(
@@ -169,18 +255,22 @@ def _lazy_covers(
     families: dict[Requirement, tuple[frozenset[str], ...]],
     objective: Objective,
     limit: int | None,
-    batch: int = 8,
-    progress: bool = False,
-) -> tuple[list[frozenset[str]], bool]:
+    batch: int,
+    progress: bool,
+    out: list[frozenset[str]],
+    state: dict[str, float],
+) -> bool:
     """Minimal covers of every active requirement, with families computed only when needed.
 
     The covers of the families computed so far are a relaxation of the goal: the cheapest one
     is checked against every other requirement (one predicate each), and a few that fail get
     their families before the next round. An accepted cover is minimal, since each proper
     subset misses a computed family, and covers come in nondecreasing cost; most isolation
-    requirements are implied by the others and never need a family.
+    requirements are implied by the others and never need a family. Accepted covers go to
+    ``out`` as they come, and ``state["bound"]`` holds the cost of the last proposal (no set
+    not yet accepted costs less), so that a search stopped by its budget keeps both. Returns
+    whether the list is complete.
     """
-    out: list[frozenset[str]] = []
     source = Covers(oracle.cost)
     bar = progress_bar(
         desc=f"placement ({basis}): families", unit=" family", delay=2.0, disable=not progress, leave=False
@@ -189,13 +279,14 @@ def _lazy_covers(
         while limit is None or len(out) < limit:
             s = source.next(list(families.values()), out)
             if s is None:
-                return out, True
+                return True
+            state["bound"] = cost_of(s, oracle.cost)
             if (
                 objective == "cheapest"
                 and out
                 and cost_of(s, oracle.cost) > cost_of(out[0], oracle.cost) * (1 + 1e-9)
             ):
-                return out, True
+                return True
             failed = [r for r in active if r not in families and not oracle.holds(r, s, basis)]
             if not failed:
                 out.append(s)
@@ -205,7 +296,7 @@ def _lazy_covers(
             for r in failed[: max(1, batch)]:
                 families[r] = requirement_family(oracle, r, basis)
                 bar.update(1)
-        return out, source.next(list(families.values()), out) is None
+        return source.next(list(families.values()), out) is None
     finally:
         bar.close()
 

@@ -21,10 +21,19 @@ Objective = Literal["all", "cheapest"]
 def minimal(sets: Iterable[frozenset[str]]) -> tuple[frozenset[str], ...]:
     """The inclusion-minimal members, smallest first, then alphabetical."""
     uniq = sorted(set(sets), key=lambda s: (len(s), sorted(s)))
-    out: list[frozenset[str]] = []
+    bit: dict[str, int] = {}
     for s in uniq:
-        if not any(t <= s for t in out):
+        for x in s:
+            bit.setdefault(x, 1 << len(bit))
+    out: list[frozenset[str]] = []
+    kept: list[int] = []
+    for s in uniq:
+        b = 0
+        for x in s:
+            b |= bit[x]
+        if not any(t & b == t for t in kept):  # t <= s, on bitmasks
             out.append(s)
+            kept.append(b)
     return tuple(out)
 
 

@@ -10,6 +10,12 @@ from typing import TYPE_CHECKING, Any, cast
 if TYPE_CHECKING:
     from fdi.placement import Basis, Goal
 
+#: sensor sets listed per goal and basis by --sensor-placement (cheapest first)
+PLACEMENT_LIMIT = 20
+
+#: default wall-time budget of --sensor-placement, in seconds (all goals and bases together)
+PLACEMENT_BUDGET = 60.0
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -76,6 +82,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         metavar="FILE",
         help="sensor candidates for --sensor-placement: a YAML file with a 'sensor_candidates' section "
         "(default: the model file's section, else every unknown at cost 1)",
+    )
+    p.add_argument(
+        "--placement-budget",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help=f"wall-time budget of --sensor-placement, all goals and bases together (default "
+        f"{PLACEMENT_BUDGET:g}); at the budget the sets found so far are printed and the exit code is 2",
     )
     p.set_defaults(func=run)
 
@@ -152,7 +166,7 @@ def run(args: argparse.Namespace) -> int:
     from fdi.analysis import analyze
     from fdi.model import load_model
 
-    if args.sensor_placement or args.candidates:
+    if args.sensor_placement or args.candidates or args.placement_budget is not None:
         return _sensor_placement(args)
     _check_causality(args)
     if args.precision is not None and not 0 < args.precision < 1:
@@ -211,20 +225,23 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-#: sensor sets listed per goal and basis by --sensor-placement (cheapest first)
-PLACEMENT_LIMIT = 20
-
-
 def _sensor_placement(args: argparse.Namespace) -> int:
     """``--sensor-placement``: structural and realizable placement for both goals."""
 
-    from fdi.errors import AnalysisError
+    import time
+
+    from fdi.errors import AnalysisError, BudgetError
     from fdi.model import load_model
     from fdi.model.native import load_sensor_candidates
     from fdi.placement import PlacementOracle, compare_placements, sensor_candidates, sensor_placement
 
     if not args.sensor_placement:
-        raise AnalysisError("--candidates needs --sensor-placement")
+        what = "--candidates" if args.candidates else "--placement-budget"
+        raise AnalysisError(f"{what} needs --sensor-placement")
+    budget = PLACEMENT_BUDGET if args.placement_budget is None else args.placement_budget
+    if not budget > 0:
+        raise AnalysisError(f"--placement-budget must be a positive number of seconds, got {budget:g}")
+    deadline = time.perf_counter() + budget
     causality = args.causality or "mixed"
     if causality == "der":
         raise AnalysisError("sensor placement works in mixed or int causality (--causality mixed|int)")
@@ -241,7 +258,7 @@ def _sensor_placement(args: argparse.Namespace) -> int:
         source = f"{args.model}: sensor_candidates" if cands else source
     cands = sensor_candidates(model, cands)
     oracle = PlacementOracle(model, cands)
-    progress = not args.json and sys.stderr.isatty()
+    progress = True  # on stderr, after 2 s: a bar on a terminal, a plain line every 10 s elsewhere
     data: dict = {
         "model": model.name,
         "candidates_source": source,
@@ -249,19 +266,24 @@ def _sensor_placement(args: argparse.Namespace) -> int:
     }
     text = [f"sensor placement on {model.name}: {len(cands)} candidate locations ({source})"]
     goals: tuple[Goal, ...] = ("detectability", "isolability")
+    stopped: list[str] = []
     for goal in goals:
-        structural = sensor_placement(
-            model, cands, goal=goal, basis=basis, oracle=oracle, limit=PLACEMENT_LIMIT, progress=progress
-        )
-        realizable = sensor_placement(
-            model,
-            cands,
-            goal=goal,
-            basis="realizable",
-            oracle=oracle,
-            limit=PLACEMENT_LIMIT,
-            progress=progress,
-        )
+        done = []
+        for b in (basis, "realizable"):
+            p = sensor_placement(
+                model,
+                cands,
+                goal=goal,
+                basis=cast("Basis", b),
+                oracle=oracle,
+                limit=PLACEMENT_LIMIT,
+                progress=progress,
+                max_seconds=max(0.0, deadline - time.perf_counter()),
+            )
+            done.append(p)
+            if p.stopped:
+                stopped.append(f"{goal} ({b})")
+        structural, realizable = done
         comparison = compare_placements(structural, realizable)
         data[goal] = {
             causality: structural.to_dict(),
@@ -269,5 +291,12 @@ def _sensor_placement(args: argparse.Namespace) -> int:
             "comparison": comparison.to_dict(),
         }
         text += ["", structural.summary(), realizable.summary(), comparison.summary()]
-    print(json.dumps(data, indent=1) if args.json else "\n".join(text))
+    data["complete"] = not stopped
+    data["budget_seconds"] = budget
+    print(json.dumps(data, indent=1) if args.json else "\n".join(text), flush=True)
+    if stopped:
+        raise BudgetError(
+            f"sensor placement stopped at its budget of {budget:g} s (--placement-budget) in "
+            f"{', '.join(stopped)}; the sets found so far are printed above"
+        )
     return 0

@@ -128,3 +128,34 @@ def test_option_misuse_exit_2(magnet: Path, capsys) -> None:
     assert "--candidates needs --sensor-placement" in capsys.readouterr().err
     assert main(["analyze", str(magnet), "--sensor-placement", "--causality", "der"]) == 2
     assert "mixed or int causality" in capsys.readouterr().err
+    assert main(["analyze", str(magnet), "--placement-budget", "5"]) == 2
+    assert "--placement-budget needs --sensor-placement" in capsys.readouterr().err
+    assert main(["analyze", str(magnet), "--sensor-placement", "--placement-budget", "0"]) == 2
+    assert "--placement-budget must be a positive number of seconds, got 0" in capsys.readouterr().err
+
+
+def test_a_spent_budget_prints_what_was_found_and_exits_2(magnet: Path, capsys) -> None:
+    """The refusal path of the seconds budget (a budget spent before the first step): the report
+    is printed, marked as stopped, and one error line says so; never silence."""
+    assert main(["analyze", str(magnet), "--sensor-placement", "--placement-budget", "1e-9", "--json"]) == 2
+    out = capsys.readouterr()
+    data = json.loads(out.out)
+    assert data["complete"] is False and data["budget_seconds"] == 1e-9
+    for goal in ("detectability", "isolability"):
+        for basis in ("mixed", "realizable"):
+            assert data[goal][basis]["stopped"].startswith("the search reached its budget of ")
+            assert data[goal][basis]["complete"] is False
+    lines = out.err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(
+        "testbed analyze: error: sensor placement stopped at its budget of 1e-09 s (--placement-budget) in "
+        "detectability (mixed), detectability (realizable), isolability (mixed), isolability (realizable)"
+    )
+    assert main(["analyze", str(magnet), "--sensor-placement", "--placement-budget", "1e-9"]) == 2
+    assert "STOPPED: the search reached its budget" in capsys.readouterr().out
+
+
+def test_within_its_budget_the_answer_is_complete(magnet: Path, capsys) -> None:
+    assert main(["analyze", str(magnet), "--sensor-placement", "--json", "--placement-budget", "600"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    assert data["complete"] is True and data["detectability"]["mixed"]["stopped"] is None
+    assert [s["sensors"] for s in data["detectability"]["realizable"]["sets"]] == [["F", "I"]]
