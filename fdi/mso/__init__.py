@@ -19,6 +19,7 @@ available, and on the Python reference search otherwise (same sets, same order, 
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
@@ -49,6 +50,15 @@ ESTIMATE_NODES = 1_500_000
 
 PRECISION = 0.05
 """Default relative half-width of the 95% interval of a count estimate."""
+
+REPORTED_HALF_WIDTH = 0.25
+"""Widest relative half-width of a 95% interval that a report prints as an interval; a wider
+estimate is reported as a proven lower bound and an order of magnitude (never an interval
+that reaches down to 0)."""
+
+LOWER_BOUND_NODES = 500_000
+"""Search nodes of the enumeration that proves a lower bound when the pilot skips the exact
+search (about 0.4 circuits per node on the UAV model)."""
 
 
 def _progress(enabled: bool, desc: str) -> Any:
@@ -269,6 +279,22 @@ class CircuitCount:
         lb = float(self.lower_bound)
         return (max(self.estimate.ci[0], lb), max(self.estimate.ci[1], lb))
 
+    @property
+    def printable_interval(self) -> bool:
+        """True when the estimate's 95% interval is tight enough to report
+        (:data:`REPORTED_HALF_WIDTH`); else a report gives the lower bound and the order of
+        magnitude only."""
+        e = self.estimate
+        return e is not None and e.reliable and e.relative_half_width <= REPORTED_HALF_WIDTH + 1e-12
+
+    @property
+    def order_of_magnitude(self) -> int | None:
+        """``floor(log10)`` of the estimate (None for an exact count or no reliable estimate)."""
+        e = self.estimate
+        if self.exact or e is None or not e.reliable:
+            return None
+        return math.floor(math.log10(self.value))
+
     def describe(self) -> str:
         """One line for reports."""
         label = "MSO" if self.kind == "mso" else "MTES"
@@ -277,6 +303,13 @@ class CircuitCount:
         e = self.estimate
         if e is None or not e.reliable:
             return f"{label} sets: at least {self.lower_bound} (search stopped at its node budget)"
+        if not self.printable_interval:
+            return (
+                f"{label} sets: at least {self.lower_bound:,} (proven: enumerated), of the order of "
+                f"10^{self.order_of_magnitude} (ESTIMATE ~{self.value:.2g}; its 95% interval, "
+                f"+-{e.relative_half_width:.0%}, is wider than the +-{REPORTED_HALF_WIDTH:.0%} a "
+                f"count is reported with; {e.walks} lattice walks, seed {e.seed})"
+            )
         lo, hi = self.interval
         note = "" if e.met else f"; precision {e.precision:.0%} not reached within the node budget"
         return (
@@ -297,7 +330,19 @@ class CircuitCount:
         if self.exact:
             return out
         e = self.estimate
-        if e is not None and e.reliable:
+        if e is not None and e.reliable and not self.printable_interval:
+            out[f"{k}_estimate"] = None
+            out[f"{k}_ci"] = None
+            out[f"{k}_order_of_magnitude"] = self.order_of_magnitude
+            out[f"{k}_rough_estimate"] = self.value
+            out[f"{k}_relative_half_width"] = e.relative_half_width
+            out[f"{k}_precision_met"] = False
+            out[f"{k}_method"] = (
+                f"LOWER BOUND (enumerated) and ORDER OF MAGNITUDE: {e.walks} importance-sampled "
+                f"lattice walks, seed {e.seed}, gave a 95% interval of +-{e.relative_half_width:.0%}, "
+                f"wider than the +-{REPORTED_HALF_WIDTH:.0%} a count estimate is reported with"
+            )
+        elif e is not None and e.reliable:
             lo, hi = self.interval
             out[f"{k}_estimate"] = self.value
             out[f"{k}_ci"] = [lo, hi]
@@ -361,17 +406,21 @@ def _count(
     # node per circuit); walk means are skewed low on heavy tails, so this errs towards trying
     pilot = estimate_circuit_count(search, seed=seed, precision=1.0, max_nodes=0, min_walks=64, core=core)
     nodes = pilot.nodes
-    found = 0
-    if pilot.estimate <= 10 * exact_nodes:
-        if ns is not None:
-            found, finished, used = ns.count(exact_nodes)
-        else:
-            found, finished, used = _python_count(search, exact_nodes)
-        nodes += used
-        if finished:
-            return CircuitCount(kind, True, found, found, None, nodes, status, time.perf_counter() - t0)
+    # the pilot skips an exact search that cannot finish; a shorter enumeration still proves
+    # a lower bound (every circuit it meets is one, each once)
+    attempt = exact_nodes if pilot.estimate <= 10 * exact_nodes else min(exact_nodes, LOWER_BOUND_NODES)
+    if ns is not None:
+        found, finished, used = ns.count(attempt)
+    else:
+        found, finished, used = _python_count(search, attempt)
+    nodes += used
+    if finished:
+        return CircuitCount(kind, True, found, found, None, nodes, status, time.perf_counter() - t0)
     est = estimate_circuit_count(search, seed=seed, precision=precision, max_nodes=estimate_nodes, core=core)
     nodes += est.nodes
+    # the exactly counted part of the estimate is a lower bound too (each circuit's weights
+    # over all lattice paths sum to one, and it holds part of them)
+    found = max(found, math.floor(est.exact_part + 1e-9))
     return CircuitCount(kind, False, None, found, est, nodes, status, time.perf_counter() - t0)
 
 
@@ -435,6 +484,8 @@ def count_mtes(
 
 __all__ = [
     "DEFAULT_METHOD",
+    "LOWER_BOUND_NODES",
+    "REPORTED_HALF_WIDTH",
     "CircuitCount",
     "CountEstimate",
     "ILPSolution",

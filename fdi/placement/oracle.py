@@ -15,7 +15,7 @@ import time
 from collections.abc import Iterable, Sequence
 from typing import Any
 
-from ..diagnosability import OverdeterminedPart
+from ..diagnosability import OverdeterminedPart, valid_edges
 from ..errors import AnalysisError, BudgetError, SolverError
 from ..model.structural import StructuralModel
 from ..mso.smallest import NODE_LIMIT, SmallestMSOSearch
@@ -59,6 +59,16 @@ class PlacementOracle:
         #: M+ of row subsets of ``full`` (compiled when a C compiler is available)
         self.plus = OverdeterminedPart(self.full)
         self._detected: dict[tuple[str, frozenset[str], str], frozenset[str]] = {}
+        sym = model.symbolic
+        #: every edge valid (each equation solvable for each of its unknowns, no
+        #: differentiation, no declared dependent set): then every residual choice of every
+        #: MSO is a valid generator, and the realizable basis is the mixed one, decided by DM
+        #: tests instead of integer programs
+        self.realizable_is_mixed = (
+            not model.differential_equations
+            and not (sym is not None and sym.dependent_sets)
+            and [tuple(e) for e in valid_edges(self.full)] == [tuple(e) for e in self.full.eq_vars]
+        )
         self._memo: dict[tuple[Requirement, frozenset[str], str], bool] = {}
         self._search: SmallestMSOSearch | None = None
         #: valid MSOs found so far: (rows, sensors used); each serves many requirements
@@ -104,9 +114,12 @@ class PlacementOracle:
         s = frozenset(sensors)
         key = (req, s, basis)
         if key not in self._memo:
-            self._memo[key] = (
-                self._realizable(req, s) if basis == "realizable" else self._structural(req, s, basis)
-            )
+            if basis == "realizable" and self.realizable_is_mixed:
+                self._memo[key] = self._structural(req, s, "mixed")
+            else:
+                self._memo[key] = (
+                    self._realizable(req, s) if basis == "realizable" else self._structural(req, s, basis)
+                )
         return self._memo[key]
 
     def detected(self, decoupled: str, sensors: frozenset[str], basis: str) -> frozenset[str]:
@@ -206,6 +219,8 @@ class PlacementOracle:
 
 def requirement_family(oracle: PlacementOracle, req: Requirement, basis: Basis) -> tuple[frozenset[str], ...]:
     """The minimal sensor sets meeting ``req`` on ``basis`` (empty tuple: unreachable)."""
+    if basis == "realizable" and oracle.realizable_is_mixed:
+        basis = "mixed"
     if basis == "realizable":
         return oracle.realizable_family(req)
     universe = [c.variable for c in oracle.candidates]

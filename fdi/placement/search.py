@@ -136,9 +136,11 @@ def sensor_placement(
     complete = False
     stopped = ""
     state: dict[str, float] = {}
+    # on a model whose every edge is valid the realizable basis is the mixed one (PlacementOracle)
+    eff: Basis = "mixed" if basis == "realizable" and oracle.realizable_is_mixed else basis
     oracle.set_budget(max_steps, max_seconds)
     try:
-        for r in _requirements(oracle, goal, basis, faults, pairs, progress):
+        for r in _requirements(oracle, goal, eff, faults, pairs, progress):
             if not oracle.holds(r, (), basis):
                 pending.append(r)
         bar = progress_bar(
@@ -149,8 +151,9 @@ def sensor_placement(
                 unreachable.append(r)
         out_of_reach = set(unreachable)
         active = [r for r in pending if r not in out_of_reach]
-        # mixed families are cheap (few singletons outside M+), a realizable one costs an ILP per member
-        batch = {"mixed": len(active), "int": 8, "realizable": 3}[basis]
+        # mixed families are cheap (few singletons outside M+), a realizable one costs an ILP per
+        # member; a model with thousands of pending pairs gets them 256 at a time, not all at once
+        batch = {"mixed": min(len(active), 256), "int": 8, "realizable": 3}[eff]
         complete = _lazy_covers(
             oracle, active, basis, families, objective, limit, batch, progress, sets, state
         )

@@ -240,3 +240,28 @@ def test_placement_equals_exhaustive_search(seed) -> None:
             got[basis, goal] = sets(p)
             assert got[basis, goal] == _exhaustive(m, basis, goal) and p.complete, (basis, goal)
     assert any(got["int", g] != got["realizable", g] for g in ("detectability", "isolability"))
+
+
+@pytest.mark.parametrize("seed", (0, 2, 7, 11))
+def test_realizable_is_mixed_when_every_edge_is_valid(seed) -> None:
+    """Every equation solvable for each unknown, no dynamics: every residual choice of every MSO
+    is a valid generator, so the oracle decides the realizable basis by DM tests; the answer is
+    the exhaustive one and the integer program's (forced on a second oracle)."""
+    from fdi.testing.synthetic import random_model
+
+    m = random_model(7, 5, density=0.3, n_faults=4, seed=seed)
+    fast = PlacementOracle(m, sensor_candidates(m))
+    ilp = PlacementOracle(m, sensor_candidates(m))
+    ilp.realizable_is_mixed = False
+    assert fast.realizable_is_mixed
+    for goal in ("detectability", "isolability"):
+        a = sensor_placement(m, goal=goal, basis="realizable", oracle=fast, limit=None)
+        b = sensor_placement(m, goal=goal, basis="realizable", oracle=ilp, limit=None)
+        assert sets(a) == sets(b) == _exhaustive(m, "realizable", goal) and a.complete and b.complete
+        assert a.stats["ilp_solves"] == 0 < b.stats["ilp_solves"] or not b.requirements
+
+
+def test_realizable_is_not_mixed_with_dynamics_or_var_s(magnet) -> None:
+    assert not PlacementOracle(magnet, sensor_candidates(magnet)).realizable_is_mixed
+    m = random_dynamic_model(6, 4, 1, seed=3)
+    assert not PlacementOracle(m, sensor_candidates(m)).realizable_is_mixed
