@@ -216,9 +216,11 @@ def valid_overdetermined_rows(model: StructuralModel, rows: Iterable[int] | None
     Examples
     --------
     >>> from fdi.model.structural import Equation, StructuralModel
-    >>> m = StructuralModel((Equation("e1", ("x",), solvable=()), Equation("e2", ("x",))))
+    >>> xy = ("x", "y")
+    >>> m = StructuralModel((Equation("e1", xy, solvable=("x",)), Equation("e2", xy, solvable=("x",)),
+    ...                      Equation("e3", ("x",))))
     >>> sorted(valid_overdetermined_rows(m)), sorted(overdetermined_rows(m))
-    ([], [0, 1])
+    ([], [0, 1, 2])
     """
     valid = valid_edges(model)
     full = model.eq_vars

@@ -75,14 +75,7 @@ def sensor_candidates(
 
 def sensor_equation_name(model: StructuralModel, variable: str) -> tuple[str, str]:
     """``(equation, signal)`` names of a new sensor on ``variable``, unused in ``model``."""
-    taken = set(model.equation_names) | set(model.knowns) | set(model.unknowns)
-    k = 0
-    while True:
-        suffix = f"_{k}" if k else ""
-        eq, sig = f"new_{variable}{suffix}", f"y_new_{variable}{suffix}"
-        if eq not in taken and sig not in taken:
-            return eq, sig
-        k += 1
+    return _free_name(set(model.equation_names) | set(model.knowns) | set(model.unknowns), variable)
 
 
 def add_sensors(model: StructuralModel, variables: Iterable[str]) -> StructuralModel:
@@ -98,14 +91,24 @@ def add_sensors(model: StructuralModel, variables: Iterable[str]) -> StructuralM
     Equation(name='new_z', unknowns=('z',), knowns=('y_new_z',), faults=(), solvable=('z',), derivative_of=None, group='new sensors')
     """
     eqs = list(model.equations)
-    current = model
+    taken = set(model.equation_names) | set(model.knowns) | set(model.unknowns)
     for x in variables:
         if x not in model.var_index:
             raise AnalysisError(f"cannot measure '{x}': not an unknown{did_you_mean(x, model.unknowns)}")
-        name, signal = sensor_equation_name(current, x)
+        name, signal = _free_name(taken, x)
+        taken |= {name, signal}
         eqs.append(Equation(name, (x,), (signal,), (), (x,), None, SENSOR_GROUP))
-        current = StructuralModel(tuple(eqs), name=model.name, symbolic=model.symbolic)
-    return current
+    return StructuralModel(tuple(eqs), name=model.name, symbolic=model.symbolic)
+
+
+def _free_name(taken: set[str], variable: str) -> tuple[str, str]:
+    k = 0
+    while True:
+        suffix = f"_{k}" if k else ""
+        eq, sig = f"new_{variable}{suffix}", f"y_new_{variable}{suffix}"
+        if eq not in taken and sig not in taken:
+            return eq, sig
+        k += 1
 
 
 def requirements(

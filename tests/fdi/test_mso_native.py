@@ -73,7 +73,7 @@ def test_without_a_compiler_the_python_search_is_used() -> None:
 
 DC_MOTOR = Path(__file__).resolve().parents[2] / "fdi" / "models" / "examples" / "dc_motor.yaml"
 ANALYZE = [sys.executable, "-m", "testbed.cli", "analyze", str(DC_MOTOR), "--json"]
-TIMED = ("timings_s", "mso_count_seconds")
+TIMED = ("timings_s", "mso_count_seconds", "mtes_count_seconds")
 
 
 def _answer(stdout: str) -> dict:
