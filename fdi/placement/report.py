@@ -6,9 +6,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..diagnosability import isolability, overdetermined_rows
 from .oracle import PlacementOracle
-from .requirements import Requirement, SensorCandidate, add_sensors
+from .requirements import Requirement, SensorCandidate
 from .sets import cost_of
 
 
@@ -122,7 +121,11 @@ class SensorPlacement:
     baseline : dict
         Detectable faults and isolable pairs of the model as it is, per causality.
     stats : dict
-        Seconds, ILP solves, predicate evaluations.
+        Seconds, steps (DM tests and ILP solves), ILP solves, families computed; after a
+        budget stop also ``cost_lower_bound``, a cost below which no unlisted set exists.
+    stopped : str
+        Empty when the search finished; else why it stopped (its budget), with ``sets`` the
+        sets accepted until then.
     """
 
     model: str
@@ -136,6 +139,7 @@ class SensorPlacement:
     complete: bool
     baseline: Mapping[str, Any] = field(default_factory=dict)
     stats: Mapping[str, Any] = field(default_factory=dict)
+    stopped: str = ""
 
     @property
     def sensor_sets(self) -> list[frozenset[str]]:
@@ -155,6 +159,7 @@ class SensorPlacement:
             "baseline": dict(self.baseline),
             "sets": [s.to_dict() for s in self.sets],
             "stats": dict(self.stats),
+            "stopped": self.stopped or None,
         }
 
     def summary(self, *, max_sets: int = 20) -> str:
@@ -165,9 +170,16 @@ class SensorPlacement:
             f"sensor placement for {self.goal} ({self.basis}): {len(self.candidates)} candidate locations, "
             f"{n_det} faults to make detectable, {len(req) - n_det} fault pairs to make isolable"
         ]
+        if self.stopped:
+            bound = self.stats.get("cost_lower_bound")
+            lines.append(
+                f"  STOPPED: {self.stopped}; the {len(self.sets)} set(s) below are the ones found so far"
+                + (f", and any other minimal set costs at least {bound:g}" if bound is not None else "")
+                + f" ({len(self.requirements)} requirements listed so far)"
+            )
         if self.unreachable:
             lines.append(f"  out of reach with these candidates: {_labels(self.unreachable)}")
-        if not req:
+        if not req and not self.stopped:
             lines.append("  nothing to add: the model already meets the goal")
             return "\n".join(lines)
         more = "" if self.complete else " (more exist)"
@@ -214,13 +226,17 @@ class SetEvaluator:
         self._cache: dict[frozenset[str], dict[str, tuple[tuple[str, ...], int]]] = {}
 
     def of(self, sensors: frozenset[str]) -> dict[str, tuple[tuple[str, ...], int]]:
+        """Per causality: the detectable faults and the number of isolable ordered pairs of
+        the model with ``sensors`` (the same as :func:`~fdi.diagnosability.isolability` of
+        :func:`~fdi.placement.add_sensors`, from the oracle's cached DM tests)."""
         if sensors not in self._cache:
-            m = add_sensors(self.oracle.model, sorted(sensors))
+            o = self.oracle
+            faults = o.model.faults
             out = {}
             for c in ("mixed", "int"):
-                plus = overdetermined_rows(m, causality=c)
-                det = tuple(f for f in m.faults if any(r in plus for r in m.fault_equations[f]))
-                out[c] = (det, isolability(m, causality=c).n_isolable_pairs)
+                found = o.detected("", sensors, c)
+                pairs = sum(len(o.detected(g, sensors, c) - {g}) for g in faults)
+                out[c] = (tuple(f for f in faults if f in found), pairs)
             self._cache[sensors] = out
         return self._cache[sensors]
 
