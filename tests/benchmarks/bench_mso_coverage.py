@@ -21,28 +21,36 @@ CASES = {
     "e": (dict(density=0.05, n_sensors=10), 8_702_320),
     "f": (dict(density=0.055), 11_384_747),
 }
-for key in sys.argv[1]:
-    kw, known = CASES[key]
-    m = sensor_model(seed=511, **kw)
-    plus, _ = PSOEngine(m).plus(range(m.n_equations))
-    s = CircuitSearch(m.eq_vars, plus, frozenset(range(m.n_equations)))
-    inside = tight = tight_in = 0
-    hw: list[float] = []
-    ts: list[float] = []
-    rel_err: list[float] = []
-    for seed in range(20):
-        t = time.perf_counter()
-        e = estimate_circuit_count(s, seed=seed, precision=PRECISION, max_nodes=ESTIMATE_NODES)
-        ts.append(time.perf_counter() - t)
-        ok = e.ci[0] <= known <= e.ci[1]
-        inside += ok
-        hw.append(e.relative_half_width)
-        rel_err.append(e.estimate / known - 1)
-        if e.relative_half_width <= 0.25:
-            tight += 1
-            tight_in += ok
-    print(
-        f"| sensor_model(seed=511, {', '.join(f'{k}={v}' for k, v in kw.items())}) | {known:,} | {inside}/20 | "
-        f"{statistics.median(hw):.1%} | {max(hw):.1%} | {tight_in}/{tight} | {statistics.median(rel_err):+.1%} | {statistics.median(ts):.1f} |",
-        flush=True,
-    )
+
+
+def main(keys: str) -> None:
+    """Print the coverage row of each model in ``keys``."""
+    for key in sys.argv[1]:
+        kw, known = CASES[key]
+        m = sensor_model(seed=511, **kw)
+        plus, _ = PSOEngine(m).plus(range(m.n_equations))
+        s = CircuitSearch(m.eq_vars, plus, frozenset(range(m.n_equations)))
+        inside = tight = tight_in = 0
+        hw: list[float] = []
+        ts: list[float] = []
+        rel_err: list[float] = []
+        for seed in range(20):
+            t = time.perf_counter()
+            e = estimate_circuit_count(s, seed=seed, precision=PRECISION, max_nodes=ESTIMATE_NODES)
+            ts.append(time.perf_counter() - t)
+            ok = e.ci[0] <= known <= e.ci[1]
+            inside += ok
+            hw.append(e.relative_half_width)
+            rel_err.append(e.estimate / known - 1)
+            if e.relative_half_width <= 0.25:
+                tight += 1
+                tight_in += ok
+        print(
+            f"| sensor_model(seed=511, {', '.join(f'{k}={v}' for k, v in kw.items())}) | {known:,} | {inside}/20 | "
+            f"{statistics.median(hw):.1%} | {max(hw):.1%} | {tight_in}/{tight} | {statistics.median(rel_err):+.1%} | {statistics.median(ts):.1f} |",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "abcdef")
