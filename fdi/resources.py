@@ -111,12 +111,27 @@ def resource_path(reference: str) -> Path:
 # --------------------------------------------------------------------------- checked caches
 
 
-def kernel_cache_dir() -> Path:
-    """Where compiled kernels are cached: ``$FDI_CACHE_DIR``, else ``~/.cache/fdi-testbed/kernels``."""
+def cache_root() -> Path:
+    """The one folder of the project's caches: ``$FDI_CACHE_DIR``, else
+    ``$XDG_CACHE_HOME/fdi-testbed``, else ``~/.cache/fdi-testbed``.
+
+    It holds ``kernels/`` (compiled C kernels and the MSO core), ``calibrations/`` (the
+    calibrations of runs and replays) and ``banks/`` (the ``bank: all`` generator sets). Every
+    entry is checked before it is used, so the folder can be deleted at any time.
+    """
     import os
 
     root = os.environ.get("FDI_CACHE_DIR")
-    return Path(root) if root else Path.home() / ".cache" / "fdi-testbed" / "kernels"
+    if root:
+        return Path(root)
+    xdg = os.environ.get("XDG_CACHE_HOME")
+    base = Path(xdg) if xdg and Path(xdg).is_absolute() else Path.home() / ".cache"
+    return base / "fdi-testbed"
+
+
+def kernel_cache_dir() -> Path:
+    """Where compiled kernels are cached: ``kernels/`` under :func:`cache_root`."""
+    return cache_root() / "kernels"
 
 
 def file_digest(path: Path) -> tuple[int, str]:

@@ -4,8 +4,8 @@ The C file mirrors :class:`fdi.mso.mtes.CircuitSearch` step for step (same lumpe
 same classes, parts, forced-set cuts and matchings), so it yields the same circuits in the
 same order; only the data structures differ (bitsets of 64-bit words, an explicit stack that
 can stop after any node and resume). It is compiled with the C compiler on PATH, like the
-residual bank (:mod:`fdi.numeric.cback`), into ``$FDI_CACHE_DIR`` (default
-``~/.cache/fdi-testbed/kernels``), keyed by a hash of the source, the flags and the compiler,
+residual bank (:mod:`fdi.numeric.cback`), into ``kernels/`` of the cache
+folder (:func:`fdi.resources.cache_root`), keyed by a hash of the source, the flags and the compiler,
 with a record of its size and SHA-256 beside it: a truncated or altered file is rebuilt, never
 loaded (``dlopen`` of a damaged file can end the process with SIGBUS).
 

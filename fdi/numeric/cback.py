@@ -3,7 +3,7 @@
 The source comes from :mod:`fdi.numeric.csource` and mirrors :mod:`fdi.numeric.pyback` step
 for step. Batch mode is a C loop over the streaming step function, so batch and streaming are
 bit-identical in C. Kernels are cached under
-``$FDI_CACHE_DIR`` (default ``~/.cache/fdi-testbed/kernels``), keyed by a hash of the source.
+``kernels/`` of the cache folder (:func:`fdi.resources.cache_root`), keyed by a hash of the source.
 
 The cache is checked, never trusted. Each ``bank_<key>.so`` has a record of its size and
 SHA-256 (``bank_<key>.so.json``), and each bank's manifest (``bank_<bank key>.json``) names its
@@ -50,9 +50,10 @@ def compiler_available() -> bool:
 
 
 def cache_dir() -> Path:
-    """Where compiled kernels are kept."""
-    root = os.environ.get("FDI_CACHE_DIR")
-    return Path(root) if root else Path.home() / ".cache" / "fdi-testbed" / "kernels"
+    """Where compiled kernels are kept (:func:`fdi.resources.kernel_cache_dir`)."""
+    from ..resources import kernel_cache_dir
+
+    return kernel_cache_dir()
 
 
 _CODE_FILES = (

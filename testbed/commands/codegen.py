@@ -7,7 +7,7 @@ The bank file defaults to the model's sibling ``<model>.bank.json`` (written by 
 ``testbed codegen --scenario SCENARIO --out DIR`` exports a scenario's FDI unit instead: its
 bank with the unit's perturbed parameters and integrator, plus the calibrated detector
 (``residual_detector.c``/``.h``, :mod:`testbed.run.export`); the calibration is the pipeline's
-(cached under ``--results``).
+(cached in the cache folder, :func:`fdi.resources.cache_root`: ``FDI_CACHE_DIR`` moves it).
 """
 
 from __future__ import annotations
@@ -36,9 +36,6 @@ def register(sub: argparse._SubParsersAction) -> None:
         type=Path,
         default=None,
         help="export this scenario's FDI unit: its bank and its calibrated detector",
-    )
-    p.add_argument(
-        "--results", type=Path, default=Path("results"), help="calibration cache root (--scenario)"
     )
     p.add_argument("--bank", type=Path, default=None, help="bank file (default: MODEL's .bank.json)")
     p.add_argument("--out", required=True, type=Path, help="directory to write the files into")
@@ -101,9 +98,7 @@ def _scenario(args: argparse.Namespace) -> int:
     streams = seed_streams(scenario.seed, policy.calibration_flights)
     fdi = scenario_unit(scenario, seed=streams["parameters"])
     # calibration progress is progress: stderr, like every command's
-    cal = calibration_for(
-        scenario, fdi, streams["calibration"], args.results, lambda m: print(f"  {m}", file=sys.stderr)
-    )
+    cal = calibration_for(scenario, fdi, streams["calibration"], lambda m: print(f"  {m}", file=sys.stderr))
     fdi = unit_of(fdi, cal)  # the exported bank carries the identified parameters, when there are any
     bank = export_c(fdi.bank, args.out, name=args.name)
     det = export_detector(

@@ -122,9 +122,7 @@ def run(args: argparse.Namespace) -> int:
         f"{len(flight.missing)} not logged, failed: {', '.join(flight.failed) or 'none'}"
     )
     runnable = [n for n, why in unit.evaluable(flight).items() if not why]
-    cal = calibrate_replay(
-        unit, cal_flights, results=args.out, identify=not args.no_identify, only=runnable, progress=progress
-    )
+    cal = calibrate_replay(unit, cal_flights, identify=not args.no_identify, only=runnable, progress=progress)
     structure = what_logs_show(unit.model, unit.declared, flight.logged)
     result = replay_flight(unit, flight, cal, structure=structure, label=_label(flight.name))
     folder = write_results(result, args.out, plot=not args.no_plot)
@@ -203,7 +201,7 @@ def _dataset(args: argparse.Namespace, progress) -> int:
     def keep(d, result) -> None:
         write_results(result, out / "flights", plot=not args.no_plot, run="replay")
 
-    res = evaluate_dataset(unit, Path(folder), calibrate_on=on, results=out, progress=progress, keep=keep)
+    res = evaluate_dataset(unit, Path(folder), calibrate_on=on, progress=progress, keep=keep)
     out.mkdir(parents=True, exist_ok=True)
     path = out / "alfa_evaluation.json"
     path.write_text(json.dumps(res, indent=1, default=str) + "\n", encoding="utf-8")

@@ -49,11 +49,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def check_results_root(root: Path, scenario: str) -> None:
-    """Refuse a results root that cannot be created or written, creating nothing.
+    """Refuse a results root, or a cache folder, that cannot be created or written, creating
+    nothing.
 
-    The run writes ``root/<scenario>/<run-id>/`` and its calibration cache
-    ``root/.calibration/``: each of them, or its nearest existing ancestor, must be a folder
-    this process may write into.
+    The run writes ``root/<scenario>/<run-id>/`` and caches its calibration in the cache
+    folder's ``calibrations/`` (:func:`testbed.run.cache.cache_dir`): each of them, or its
+    nearest existing ancestor, must be a folder this process may write into.
 
     Raises
     ------
@@ -61,16 +62,18 @@ def check_results_root(root: Path, scenario: str) -> None:
         Naming the path that is not a folder, or not writable.
     """
     from testbed.errors import ScenarioError
+    from testbed.run.cache import cache_dir
 
-    for target in (root, root / scenario, root / ".calibration"):
+    for flag, target in (("--out", root), ("--out", root / scenario), ("cache folder", cache_dir())):
+        what = f"--out {root}" if flag == "--out" else f"cache folder (FDI_CACHE_DIR) {target}"
         probe = target
         while not probe.exists() and not probe.is_symlink() and probe != probe.parent:
             probe = probe.parent
         if not probe.is_dir():
-            what = "a broken link" if probe.is_symlink() and not probe.exists() else "not a folder"
-            raise ScenarioError(f"--out {root}: {probe} is {what}, so {target} cannot be created")
+            kind = "a broken link" if probe.is_symlink() and not probe.exists() else "not a folder"
+            raise ScenarioError(f"{what}: {probe} is {kind}, so {target} cannot be created")
         if not os.access(probe, os.W_OK | os.X_OK):
-            raise ScenarioError(f"--out {root}: {probe} is not writable")
+            raise ScenarioError(f"{what}: {probe} is not writable")
 
 
 def check_bank_file(path: Path) -> None:
@@ -158,7 +161,7 @@ def run(args: argparse.Namespace) -> int:
     )
     from testbed.run import human_summary, run_scenario, summary, write_results
 
-    result = run_scenario(scenario, seed=args.seed, results=args.out, progress=progress, model=model)
+    result = run_scenario(scenario, seed=args.seed, progress=progress, model=model)
     folder = write_results(result, args.out, plot=not args.no_plot)
     s = summary(result)
     if args.json:

@@ -20,7 +20,7 @@ of runs, campaigns and replays, on the fault-free segments of recorded flights:
 
 A segment is a flight without a fault label, or the part of a labelled flight before its
 onset minus :data:`ONSET_GUARD` seconds (the label is published by its own topic and may lag
-the failure). The result is cached under ``<out>/.calibration/`` (checksummed, as a run's),
+the failure). The result is cached in the cache folder's ``calibrations/`` (checksummed, as a run's),
 keyed by everything it depends on: the unit (model structure, bank, binding, priors), the
 code, the policy, the residuals calibrated and the bytes and segments of every log.
 """
@@ -31,7 +31,6 @@ import hashlib
 import json
 from collections.abc import Callable, Sequence
 from dataclasses import asdict
-from pathlib import Path
 
 from fdi.errors import AnalysisError
 from testbed.config import ThresholdPolicy
@@ -108,13 +107,14 @@ def calibrate_replay(
     unit: FdiUnit,
     flights: Sequence[LoggedFlight],
     *,
-    results: Path | None = None,
+    cache: bool = True,
     identify: bool = True,
     only: Sequence[str] | None = None,
     progress: Progress | None = None,
 ) -> Calibration:
     """Identify ``unit`` on the fault-free parts of ``flights`` and calibrate it (module
-    docstring); cached under ``results``. The unit the calibration belongs to is
+    docstring); cached, unless ``cache`` is false, in the cache folder's ``calibrations/``
+    (:func:`testbed.run.cache.cache_dir`). The unit the calibration belongs to is
     ``unit.with_parameters(calibration.parameters)``.
 
     Raises
@@ -169,9 +169,9 @@ def calibrate_replay(
             raise ScenarioError(str(exc)) from None
         return cal
 
-    if results is None:
+    if not cache:
         return make()
-    return cached(cache_dir(results) / f"calibration-{key}.json", key, unit.names, make, progress)
+    return cached(cache_dir() / f"calibration-{key}.json", key, unit.names, make, progress)
 
 
 __all__ = ["MIN_LOGS", "ONSET_GUARD", "calibrate_replay", "fault_free", "replay_policy"]

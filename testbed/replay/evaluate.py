@@ -218,7 +218,6 @@ def evaluate_dataset(
     folder: Path,
     *,
     calibrate_on: tuple[str, ...] = CALIBRATE_ON,
-    results: Path,
     progress: Progress | None = None,
     keep: Callable[[DatasetFlight, RunResult], None] | None = None,
 ) -> dict[str, Any]:
@@ -260,7 +259,7 @@ def evaluate_dataset(
             skipped.append({"flight": d.name, "failure": d.failure, "reason": str(exc)})
             continue
         runnable = [n for n, why in unit.evaluable(flights[d.name]).items() if not why]
-        cal = calibrate_replay(unit, cal_flights, results=results, only=runnable)
+        cal = calibrate_replay(unit, cal_flights, only=runnable)
         have = frozenset(flights[d.name].logged)
         if have not in structures:
             structures[have] = what_logs_show(unit.model, unit.declared, have)

@@ -1,4 +1,6 @@
-"""On-disk caches under ``<results>/.calibration/``: calibrations and the ``all`` bank.
+"""On-disk caches in the one cache folder (:func:`fdi.resources.cache_root`): calibrations in
+``calibrations/``, the ``all`` bank in ``banks/`` (compiled kernels are in ``kernels/``).
+Nothing is cached in the working directory or in a results folder.
 
 A calibration is keyed by everything it depends on: the scenario minus its faults, name and
 description (the root seed included), the model's structure hash, the bank, and the code
@@ -72,8 +74,18 @@ def current_umask() -> int:
     return mask
 
 
-def cache_dir(results: Path) -> Path:
-    return results / ".calibration"
+def cache_dir() -> Path:
+    """The calibrations' folder: ``calibrations/`` under :func:`fdi.resources.cache_root`."""
+    from fdi.resources import cache_root
+
+    return cache_root() / "calibrations"
+
+
+def banks_dir() -> Path:
+    """The ``bank: all`` generator sets: ``banks/`` under :func:`fdi.resources.cache_root`."""
+    from fdi.resources import cache_root
+
+    return cache_root() / "banks"
 
 
 def read_json(path: Path) -> Any | None:
@@ -166,16 +178,14 @@ def write_json_atomic(path: Path, data: Any) -> None:
         raise
 
 
-def all_generators(
-    model: StructuralModel, shipped: Path, results: Path | None = None
-) -> tuple[list[str], list[ResidualGenerator]]:
+def all_generators(model: StructuralModel, shipped: Path) -> tuple[list[str], list[ResidualGenerator]]:
     """Every valid generator the fault-driven search finds on the well-conditioned var_s
     (``bank: all``), cached by model hash; a damaged cache entry is rebuilt."""
     from fdi.errors import ModelError
     from fdi.model.conditioning import singular_edges, well_conditioned
     from fdi.resgen.selection import select_residual_generators
 
-    folder = cache_dir(results if results is not None else Path("results"))
+    folder = banks_dir()
     path = folder / f"bank-all-{model.name}-{structure_hash(model)}-wc.json"
     if path.is_file():
         try:

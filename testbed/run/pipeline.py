@@ -164,10 +164,11 @@ def with_eta(progress: Progress | None, flights: int) -> Progress | None:
     return report
 
 
-def calibration_file(results: Path, key: str) -> Path:
-    """The cache entry of calibration ``key``: named by the key alone (the content), so a
-    renamed scenario, or another scenario with the same fault-free flight, reuses it."""
-    return cache_dir(results) / f"calibration-{key}.json"
+def calibration_file(key: str) -> Path:
+    """The cache entry of calibration ``key`` (in :func:`~testbed.run.cache.cache_dir`): named
+    by the key alone (the content), so a renamed scenario, another scenario with the same
+    fault-free flight, or another results folder reuses it."""
+    return cache_dir() / f"calibration-{key}.json"
 
 
 def cached_calibration(path: Path, key: str, names: tuple[str, ...]) -> Calibration | None:
@@ -213,7 +214,7 @@ def cached(
 
 
 def calibration_for(
-    scenario: Scenario, fdi: FdiUnit, seeds: tuple[int, ...], results: Path, progress: Progress | None
+    scenario: Scenario, fdi: FdiUnit, seeds: tuple[int, ...], progress: Progress | None
 ) -> Calibration:
     """The scenario's calibration: from the cache when a usable entry exists, else flown
     (and stored): the first ``fdi.identify.fit_flights`` seeds identify the unit, the others
@@ -254,7 +255,7 @@ def calibration_for(
         )
         return cal
 
-    return cached(calibration_file(results, key), key, fdi.names, make, progress)
+    return cached(calibration_file(key), key, fdi.names, make, progress)
 
 
 def unit_of(fdi: FdiUnit, cal: Calibration) -> FdiUnit:
@@ -372,7 +373,6 @@ def run_scenario(
     scenario: Scenario,
     *,
     seed: int | None = None,
-    results: Path = Path("results"),
     progress: Progress | None = None,
     model: StructuralModel | None = None,
 ) -> RunResult:
@@ -395,7 +395,7 @@ def run_scenario(
         progress(
             f"FDI: {len(fdi.names)} residual generators ({fdi.source}), {fdi.bank.backend} backend, {t1 - t0:.1f} s"
         )
-    cal = calibration_for(scenario, fdi, streams["calibration"], results, progress)
+    cal = calibration_for(scenario, fdi, streams["calibration"], progress)
     fdi = unit_of(fdi, cal)
     t2 = time.perf_counter()
     result = RunResult(

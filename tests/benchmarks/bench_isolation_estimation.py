@@ -25,7 +25,6 @@ def main() -> None:
     path = Path(sys.argv[1] if len(sys.argv) > 1 else "scenarios/prop_blade.yaml")
     first = int(sys.argv[2]) if len(sys.argv) > 2 else 101
     count = int(sys.argv[3]) if len(sys.argv) > 3 else 20
-    results = Path(sys.argv[4]) if len(sys.argv) > 4 else Path("results")
     sc = load_scenario(path)
     commit = subprocess.run(
         ["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True
@@ -35,7 +34,7 @@ def main() -> None:
     )
     rows = []
     for seed in range(first, first + count):
-        r = run_scenario(sc, seed=seed, results=results)
+        r = run_scenario(sc, seed=seed)
         if r.diverged or r.detection is None:
             print(seed, "diverged")
             continue

@@ -83,9 +83,13 @@ def _answer(stdout: str) -> dict:
 @pytest.fixture(scope="module")
 def compiled(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
     """A kernel cache holding a freshly compiled MSO core, and the analysis it gave."""
-    cache = tmp_path_factory.mktemp("kernels")
+    cache = tmp_path_factory.mktemp("cache") / "kernels"
     first = subprocess.run(
-        ANALYZE, env={**os.environ, "FDI_CACHE_DIR": str(cache)}, capture_output=True, text=True, timeout=300
+        ANALYZE,
+        env={**os.environ, "FDI_CACHE_DIR": str(cache.parent)},
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert first.returncode == 0, first.stderr
     return cache, _answer(first.stdout)
@@ -96,7 +100,7 @@ def test_a_damaged_core_in_the_cache_is_rebuilt_not_loaded(compiled, tmp_path, d
     """Regression (issue 28): a truncated ``mso_core_*.so`` ended every later call with SIGBUS."""
     import shutil
 
-    cache = tmp_path / "kernels"
+    cache = tmp_path / "cache" / "kernels"
     shutil.copytree(compiled[0], cache)
     (so,) = cache.glob("mso_core_*.so")
     data = so.read_bytes()
@@ -107,7 +111,11 @@ def test_a_damaged_core_in_the_cache_is_rebuilt_not_loaded(compiled, tmp_path, d
     else:
         so.with_name(so.name + ".json").unlink()
     again = subprocess.run(
-        ANALYZE, env={**os.environ, "FDI_CACHE_DIR": str(cache)}, capture_output=True, text=True, timeout=300
+        ANALYZE,
+        env={**os.environ, "FDI_CACHE_DIR": str(cache.parent)},
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert again.returncode == 0, again.stderr  # not -7 (SIGBUS), not a traceback
     assert "MSO core cache" in again.stderr and "rebuilding" in again.stderr

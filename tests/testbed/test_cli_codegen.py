@@ -6,11 +6,14 @@ import os
 import re
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
 from fdi.testing.cdriver import build, compile_object, compiler
 from testbed.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
 
 CC = compiler()
 
@@ -65,20 +68,24 @@ def test_export_is_identical_across_processes(tmp_path) -> None:
 
 
 @pytest.mark.skipif(CC is None, reason="no C compiler")
-def test_scenario_export_writes_bank_and_detector(tmp_path, capsys, shared_results) -> None:
+def test_scenario_export_writes_bank_and_detector(
+    tmp_path, capsys, monkeypatch: pytest.MonkeyPatch, session_cache: Path
+) -> None:
+    """Issue 28 item 11: the calibration comes from the cache folder (the session's: flown
+    once), its progress goes to stderr, and nothing is written outside --out."""
     out = tmp_path / "unit"
-    args = [
-        "codegen",
-        "--scenario",
-        "scenarios/prop_blade.yaml",
-        "--out",
-        str(out),
-        "--results",
-        str(shared_results),  # prop_blade's calibration, flown once for the session
-    ]
+    work = tmp_path / "work"
+    work.mkdir()
+    monkeypatch.chdir(work)
+    args = ["codegen", "--scenario", str(ROOT / "scenarios" / "prop_blade.yaml"), "--out", str(out)]
     assert main(args) == 0
-    text = capsys.readouterr().out
+    captured = capsys.readouterr()
+    text = captured.out
     assert "calibrated detector of 43 residuals" in text and "buffer 1502 samples" in text
+    assert "calibration" not in text.replace("calibrated detector", "")  # progress: stderr only
+    assert "calibration:" in captured.err
+    assert list(work.iterdir()) == []  # no ./results/.calibration
+    assert list((session_cache / "calibrations").glob("calibration-*.json"))
     header = (out / "residual_detector.h").read_text()
     assert "persistence 25 of 50" in header and "#define RD_NRESIDUALS 43" in header
     # the unit's perturbed parameters (each within 10 %), not the nominal ones, are the defaults
@@ -90,7 +97,7 @@ def test_scenario_export_writes_bank_and_detector(tmp_path, capsys, shared_resul
 
     from fdi.model import load_model
 
-    nominal = load_model("fdi/models/fixed_wing_uav.yaml").symbolic.parameters
+    nominal = load_model(ROOT / "fdi" / "models" / "fixed_wing_uav.yaml").symbolic.parameters
     exported = dict(zip(table("rb_parameter_names"), map(float, table("rb_parameter_values")), strict=True))
     ratios = [v / nominal[k] for k, v in exported.items() if nominal[k] != 0]
     assert all(0.9 - 1e-12 <= r <= 1.1 + 1e-12 for r in ratios)

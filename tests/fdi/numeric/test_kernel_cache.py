@@ -50,7 +50,7 @@ def evaluate(backend: str) -> dict:
 def _run(cache: Path, *, backend: str = "auto"):
     """In a fresh process: a kernel that crashes it fails the test, not the test run."""
     env = {k: v for k, v in os.environ.items() if k != "FDI_NO_CC"}
-    env["FDI_CACHE_DIR"] = str(cache)
+    env["FDI_CACHE_DIR"] = str(cache.parent)  # cache is its kernels/ folder
     proc = subprocess.run(
         [sys.executable, "-c", SCRIPT, backend],
         capture_output=True,
@@ -65,7 +65,7 @@ def _run(cache: Path, *, backend: str = "auto"):
 
 def _here(cache: Path, monkeypatch, capsys, *, backend: str = "auto", no_compiler: bool = False):
     """In this process (for caches whose kernel file is intact or absent)."""
-    monkeypatch.setenv("FDI_CACHE_DIR", str(cache))
+    monkeypatch.setenv("FDI_CACHE_DIR", str(cache.parent))
     monkeypatch.delenv("FDI_NO_CC", raising=False)
     if no_compiler:
         monkeypatch.setenv("PATH", str(cache / "no-such-bin"))
@@ -75,7 +75,7 @@ def _here(cache: Path, monkeypatch, capsys, *, backend: str = "auto", no_compile
 
 @pytest.fixture(scope="module")
 def warm(tmp_path_factory) -> tuple[Path, list[float]]:
-    cache = tmp_path_factory.mktemp("warm")
+    cache = tmp_path_factory.mktemp("warm") / "kernels"
     proc, out = _run(cache)
     assert proc.returncode == 0 and out["backend"] == "c", proc.stderr
     assert proc.stderr == ""
@@ -84,7 +84,7 @@ def warm(tmp_path_factory) -> tuple[Path, list[float]]:
 
 @pytest.fixture
 def cache(warm, tmp_path) -> Path:
-    d = tmp_path / "cache"
+    d = tmp_path / "cache" / "kernels"
     shutil.copytree(warm[0], d)
     return d
 
@@ -165,7 +165,7 @@ def test_corrupt_manifest_is_rebuilt_with_a_note(cache, warm, monkeypatch, capsy
 def test_manifest_names_its_kernel_relative_to_the_cache(warm, tmp_path, monkeypatch, capsys) -> None:
     _, manifest = _manifest(warm[0])
     assert "/" not in manifest["so"] and len(manifest["sha256"]) == 64
-    moved = tmp_path / "elsewhere"
+    moved = tmp_path / "elsewhere" / "kernels"
     shutil.copytree(warm[0], moved)
     assert _here(moved, monkeypatch, capsys, no_compiler=True) == ({"backend": "c", "r": warm[1]}, "")
 
@@ -188,5 +188,5 @@ def test_bad_cache_without_a_compiler_falls_back_to_python(cache, warm, monkeypa
 
 def test_fdi_no_cc_still_forces_python(cache, monkeypatch, capsys) -> None:
     monkeypatch.setenv("FDI_NO_CC", "1")
-    monkeypatch.setenv("FDI_CACHE_DIR", str(cache))
+    monkeypatch.setenv("FDI_CACHE_DIR", str(cache.parent))
     assert evaluate("auto")["backend"] == "python"

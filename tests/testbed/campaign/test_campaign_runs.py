@@ -85,7 +85,7 @@ def test_the_worker_setup_scores_like_run_scenario(campaign, tmp_path: Path) -> 
     """The campaign's bank (built once per worker, parameters per FDI unit) gives the same
     residuals and verdicts as the pipeline's own run of the base scenario."""
     sc = campaign.base.with_seed(3)
-    ref = run_scenario(sc, results=tmp_path)
+    ref = run_scenario(sc)
     fdi = worker_setup(campaign).fdi_for(sc, ref.seeds["parameters"])
     assert fdi.parameters == ref.fdi.parameters
     assert ref.log is not None

@@ -51,7 +51,7 @@ def _csv(log, path: Path) -> Path:
 def flown(tmp_path_factory: pytest.TempPathFactory):
     tmp = tmp_path_factory.mktemp("sim")
     scenario = scenario_from_text(SCENARIO, base=ROOT / "scenarios")
-    result = run_scenario(scenario, results=tmp / "results")
+    result = run_scenario(scenario)
     return scenario, result, _csv(result.log, tmp / "flight.csv"), tmp
 
 
@@ -71,7 +71,7 @@ def test_replayed_csv_raises_the_runs_alarms(flown) -> None:
     assert any(ran[n].alarm_times for n in replayed.active), "the run raised no alarm to compare"
 
 
-def test_cli_replay_of_simulated_logs(flown, capsys: pytest.CaptureFixture[str]) -> None:
+def test_cli_replay_of_simulated_logs(flown, capsys: pytest.CaptureFixture[str], private_cache: Path) -> None:
     scenario, _, csv, tmp = flown
     calib = [_csv(fly(scenario.fault_free(), seed), tmp / f"ff{seed}.csv") for seed in (101, 102)]
     out = tmp / "replays"
@@ -110,7 +110,8 @@ def test_cli_replay_of_simulated_logs(flown, capsys: pytest.CaptureFixture[str])
     assert all(u.values()) and u["time_s"] == "s", [c for c, x in u.items() if not x]
     assert all(u[r["id"]] not in ("", "?") for r in s["residuals"] if r["id"] in u), u
     assert s["channels"]["not_logged"] == [] and s["bank"]["active"] > 0
-    assert list((out / ".calibration").glob("calibration-*.json"))
+    assert list((private_cache / "calibrations").glob("calibration-*.json"))
+    assert not (out / ".calibration").exists()  # the cache folder holds it, not --out
     # the same logs again: the calibration comes from the cache, with the same thresholds
     args = ["replay", str(csv), "--model", "propulsion_airdata", "--calibrate", *map(str, calib)]
     capsys.readouterr()

@@ -45,25 +45,44 @@ def _content(entry: Path) -> dict:
     return cal
 
 
-def _entry(out: Path) -> Path:
-    (entry,) = (p for p in (out / ".calibration").iterdir() if p.suffix == ".json")
+def _entry(results: Path) -> Path:
+    """The one calibration entry of the test's cache folder (beside its results root)."""
+    (entry,) = (p for p in _calibrations(results).iterdir() if p.suffix == ".json")
     return entry
 
 
+def _calibrations(results: Path) -> Path:
+    return results.parent / "cache" / "calibrations"
+
+
+def _cache(root: Path, kernels: Path) -> Path:
+    (root / "cache").mkdir(exist_ok=True)
+    (root / "cache" / "kernels").symlink_to(kernels.resolve(), target_is_directory=True)
+    return root / "cache"
+
+
 @pytest.fixture(scope="module")
-def calibrated(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A results root holding one calibration of scenario 'first'."""
+def calibrated(tmp_path_factory: pytest.TempPathFactory, session_cache: Path) -> Path:
+    """A folder holding one run of scenario 'first' (``results/``) and the cache folder
+    (``cache/``) with its calibration, the one entry there."""
     root = tmp_path_factory.mktemp("cal")
     (root / "first.yaml").write_text(SCENARIO.format(name="first"), encoding="utf-8")
-    assert main(
-        ["run", str(root / "first.yaml"), "--out", str(root / "results"), "--no-plot", "--quiet"]
-    ) in (0, 1)
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("FDI_CACHE_DIR", str(_cache(root, session_cache / "kernels")))
+        assert main(
+            ["run", str(root / "first.yaml"), "--out", str(root / "results"), "--no-plot", "--quiet"]
+        ) in (0, 1)
     return root
 
 
 @pytest.fixture
-def results(calibrated: Path, tmp_path: Path) -> Path:
+def results(calibrated: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, session_cache: Path) -> Path:
+    """A copy of ``calibrated``'s results root, its cache folder the test's FDI_CACHE_DIR."""
     shutil.copytree(calibrated / "results", tmp_path / "results", symlinks=True)
+    shutil.copytree(
+        calibrated / "cache" / "calibrations", _cache(tmp_path, session_cache / "kernels") / "calibrations"
+    )
+    monkeypatch.setenv("FDI_CACHE_DIR", str(tmp_path / "cache"))
     (tmp_path / "first.yaml").write_text(SCENARIO.format(name="first"), encoding="utf-8")
     return tmp_path / "results"
 
@@ -73,7 +92,8 @@ def test_a_renamed_scenario_reuses_its_calibration(results: Path, capsys: pytest
     renamed.write_text(SCENARIO.format(name="renamed"), encoding="utf-8")
     err = _run(renamed, results, capsys)
     assert "calibration: cached (2 flights" in err and "calibration flight" not in err
-    assert len(list((results / ".calibration").iterdir())) == 1  # one entry, named by its key
+    assert len(list(_calibrations(results).iterdir())) == 1  # one entry, named by its key
+    assert not (results / ".calibration").exists()  # nothing cached in the results root
     summary = json.loads((results / "renamed" / "latest" / "summary.json").read_text())
     first = json.loads((results / "first" / "latest" / "summary.json").read_text())
     assert summary["calibration"] == first["calibration"]  # the same thresholds

@@ -51,7 +51,7 @@ def _policy_variant(scenario, variant: str):
 @pytest.mark.parametrize("variant", ["persistence", "cusum+lowpass"])
 def test_exported_detector_raises_the_pipelines_alarms(tmp_path: Path, variant: str) -> None:
     scenario = _policy_variant(load_scenario(ROOT / "scenarios" / "prop_blade.yaml"), variant)
-    result = run_scenario(scenario, results=tmp_path / "results")
+    result = run_scenario(scenario)
     fdi, log = result.fdi, result.log
     export_c(fdi.bank, tmp_path)
     det = export_detector(

@@ -28,7 +28,7 @@ def _scenario(lowpass: float, cusum: bool):
 @pytest.mark.parametrize(("lowpass", "cusum"), [(0.0, False), (1.0, True)], ids=["shipped", "lowpass+cusum"])
 def test_online_fdi_in_the_loop_equals_batch(tmp_path: Path, lowpass: float, cusum: bool) -> None:
     scenario = _scenario(lowpass, cusum)
-    batch = run_scenario(scenario, results=tmp_path)
+    batch = run_scenario(scenario)
     assert batch.calibration is not None and batch.detection is not None
     online = fly_online(scenario, batch.fdi, batch.calibration, seed=batch.seeds["flight"])
     assert np.array_equal(online.time, batch.log.time)
@@ -43,7 +43,7 @@ def test_online_fdi_in_the_loop_equals_batch(tmp_path: Path, lowpass: float, cus
 
 def test_a_controller_in_the_loop_reacts_to_the_alarm(tmp_path: Path) -> None:
     scenario = _scenario(0.0, False)
-    batch = run_scenario(scenario, results=tmp_path)
+    batch = run_scenario(scenario)
     assert batch.calibration is not None
     seen: list[float] = []
 

@@ -62,15 +62,28 @@ def test_a_results_root_that_is_a_file(
     assert "afile is not a folder" in err and "cannot be created" in err
 
 
-@pytest.mark.parametrize("inside", [".calibration", "checks"])
 def test_a_file_where_the_run_writes_a_folder(
-    inside: str, tmp_path: Path, no_setup: None, capsys: pytest.CaptureFixture[str]
+    tmp_path: Path, no_setup: None, capsys: pytest.CaptureFixture[str]
 ) -> None:
     out = tmp_path / "results"
     out.mkdir()
-    (out / inside).write_text("not a folder")
-    assert f"{inside} is not a folder" in _refused(tmp_path, capsys, out=out)
-    assert sorted(p.name for p in out.iterdir()) == [inside]
+    (out / "checks").write_text("not a folder")
+    assert "checks is not a folder" in _refused(tmp_path, capsys, out=out)
+    assert sorted(p.name for p in out.iterdir()) == ["checks"]
+
+
+def test_a_cache_folder_that_cannot_hold_calibrations(
+    tmp_path: Path, no_setup: None, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The calibration is cached in the cache folder (FDI_CACHE_DIR), not under --out: a cache
+    folder that cannot hold it is refused before any flight, and the message names it."""
+    cache = tmp_path / "cache"
+    cache.mkdir()
+    (cache / "calibrations").write_text("not a folder")
+    monkeypatch.setenv("FDI_CACHE_DIR", str(cache))
+    err = _refused(tmp_path, capsys)
+    assert "cache folder (FDI_CACHE_DIR)" in err and "calibrations is not a folder" in err, err
+    assert sorted(p.name for p in cache.iterdir()) == ["calibrations"]
 
 
 def test_a_broken_link_as_results_root(

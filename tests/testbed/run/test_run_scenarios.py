@@ -30,19 +30,16 @@ pytestmark = pytest.mark.slow
 
 
 @pytest.fixture(scope="session")
-def results_root(tmp_path_factory: pytest.TempPathFactory, shared_results: Path) -> Path:
-    """This module's results root, with the session's shared calibration cache."""
-    root = tmp_path_factory.mktemp("results")
-    (shared_results / ".calibration").mkdir(exist_ok=True)
-    (root / ".calibration").symlink_to(shared_results / ".calibration", target_is_directory=True)
-    return root
+def results_root(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """This module's results root (the calibrations are in the session's cache folder)."""
+    return tmp_path_factory.mktemp("results")
 
 
 @pytest.fixture(scope="session")
 def runs(results_root: Path) -> dict[str, tuple[Path, dict]]:
     out = {}
     for name in [*FAULTY, "cruise_nominal"]:
-        result = run_scenario(load_scenario(SCENARIOS / f"{name}.yaml"), results=results_root)
+        result = run_scenario(load_scenario(SCENARIOS / f"{name}.yaml"))
         folder = write_results(result, results_root, plot=name == "prop_blade")
         out[name] = (folder, json.loads((folder / "summary.json").read_text()))
     return out
@@ -132,7 +129,7 @@ def test_same_seed_same_summary_and_cached_calibration(
     assert latest != folder.resolve()
     assert (latest / "summary.json").read_bytes() == (folder / "summary.json").read_bytes()
     assert not (latest / "residuals.png").exists()
-    other = run_scenario(load_scenario(SCENARIOS / "prop_blade.yaml"), seed=8, results=results_root)
+    other = run_scenario(load_scenario(SCENARIOS / "prop_blade.yaml"), seed=8)
     assert summary(other)["seeds"] != json.loads((folder / "summary.json").read_text())["seeds"]
 
 
@@ -270,7 +267,7 @@ def test_cusum_filter_on_the_papers_experiment(results_root: Path, tmp_path: Pat
     )
     p = tmp_path / "prop_blade_cusum.yaml"
     p.write_text(text)
-    s = summary(run_scenario(load_scenario(p), results=results_root))
+    s = summary(run_scenario(load_scenario(p)))
     assert s["calibration"]["filter"]["kind"] == "cusum"
     assert s["false_alarms"] == 0 and s["detected"] and s["detection_delay_s"] < 5.0
     # the weak airframe residual r_s5_88 stays below the CUSUM level, so the bank cannot

@@ -29,7 +29,7 @@ def _scenario(**sequential):
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    return run_scenario(_scenario(), results=tmp_path_factory.mktemp("seq"))
+    return run_scenario(_scenario())
 
 
 def test_the_calibration_sets_rate_thresholds_with_an_interval(run) -> None:
