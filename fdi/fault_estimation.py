@@ -423,7 +423,9 @@ class FaultFit:
         self.fit_index = fit
         self.wrap = frozenset(wrap)
         self.evaluations = 0
+        self._checkpoint: Any = None  # the fault-free run's state at the onset (first _raw)
         base = self._raw(bank, self.signals)
+        self._base_raw = base
         self.names: list[str] = []
         offsets, weights, share = [], [], []
         for n in bank.names:
@@ -464,10 +466,57 @@ class FaultFit:
     def _raw(
         self, bank: Any, signals: Mapping[str, np.ndarray], changes: Mapping[str, float] | None = None
     ) -> dict[str, np.ndarray]:
+        """Every residual of ``bank`` on the window with ``signals`` and, from the onset,
+        ``changes`` on top of the fit's own. Once the fault-free run is known, only the
+        residuals that read a signal or parameter differing from it are evaluated; the others
+        are its values, bit for bit (:attr:`fdi.numeric.bank.ResidualBank.reads`)."""
         self.evaluations += 1
-        changes = {**self.changes, **(changes or {})}
-        res = bank.run(self.time, signals, changes_from=(self.onset, changes) if changes else None)
-        return {n: np.asarray(res.residuals[n], dtype=float) for n in bank.names}
+        merged = {**self.changes, **(changes or {})}
+        first = bank is self.bank and getattr(self, "_base_raw", None) is None
+        only = self._affected(signals, merged) if bank is self.bank else None
+        if only is not None and not only:
+            return dict(self._base_raw)
+        res = bank.run(
+            self.time,
+            signals,
+            changes_from=(self.onset, merged) if merged else None,
+            only=only,
+            # the fault-free run keeps the state at the onset; a hypothesis that leaves the
+            # samples before it alone resumes there (the bank checks that it does)
+            checkpoint_at=self.onset if first else None,
+            resume=self._checkpoint if bank is self.bank and not first else None,
+        )
+        if first:
+            self._checkpoint = res.checkpoint
+        out = {n: np.asarray(res.residuals[n], dtype=float) for n in res.residuals}
+        if only is not None:
+            out = {n: out[n] if n in out else self._base_raw[n] for n in bank.names}
+        return out
+
+    def residuals(
+        self, signals: Mapping[str, np.ndarray], changes: Mapping[str, float] | None = None
+    ) -> dict[str, np.ndarray]:
+        """Every residual of the bank on the fit's samples with ``signals`` (the fit's samples
+        of them, :attr:`keep`) and ``changes`` from the onset on top of the fit's own."""
+        return self._raw(self.bank, signals, changes)
+
+    def _affected(self, signals: Mapping[str, np.ndarray], merged: Mapping[str, float]) -> list[str] | None:
+        """The residuals a run with ``signals`` and parameter changes ``merged`` may change
+        with respect to the fault-free run (None before that run exists)."""
+        base_raw = getattr(self, "_base_raw", None)
+        if base_raw is None:
+            return None
+        moved = {
+            k
+            for k, v in signals.items()
+            if k in self.bank.inputs
+            and v is not self.signals.get(k)
+            and not np.array_equal(v, self.signals[k], equal_nan=True)
+        }
+        now = {**self.bank.parameters, **self.changes}
+        moved |= {p for p, v in merged.items() if not (now.get(p) == v)}
+        reads = self.bank.reads
+        return [n for n in self.bank.names if reads[n] & moved]
 
     def targets_of(self, model: FaultModel) -> tuple[str, ...]:
         """``model.resolve(bank)``, once per model."""

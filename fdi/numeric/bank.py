@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time as _time
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
@@ -42,6 +42,7 @@ class BankResult:
     flags: Mapping[str, np.ndarray]
     stats: dict[str, Any] = field(default_factory=dict)
     units: Mapping[str, str] = field(default_factory=dict)
+    checkpoint: BankCheckpoint | None = None
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -82,6 +83,23 @@ class BankResult:
             a.grid(True, lw=0.3)
         axes[-1].set_xlabel("time [s]")
         return axes
+
+
+@dataclass(frozen=True, eq=False)
+class BankCheckpoint:
+    """The compiled bank's state before sample ``index`` of a full run (``run(checkpoint_at=)``),
+    with what that run saw: a later run whose time, inputs before ``index`` and parameters
+    before ``index`` are the same resumes there (``run(resume=)``) and gives the full run's
+    numbers bit for bit, at the cost of the samples from ``index`` on."""
+
+    index: int
+    state: bytes
+    kernel: str
+    params: np.ndarray
+    time: np.ndarray
+    inputs: Mapping[str, np.ndarray]  #: each input's samples before ``index``
+    residuals: np.ndarray  #: (generators, index) residuals before ``index``
+    flags: np.ndarray
 
 
 class ResidualBank:
@@ -165,6 +183,7 @@ class ResidualBank:
         self._program: BankProgram | None = None
         self._python_bank: PythonBank | None = None
         self._units: dict[str, str] | None = None
+        self._reads: dict[str, frozenset[str]] | None = None
         self._c: Any = None
         t0 = _time.perf_counter()
         if backend in ("auto", "c"):
@@ -234,6 +253,27 @@ class ResidualBank:
         return dict(self._units)
 
     @property
+    def reads(self) -> dict[str, frozenset[str]]:
+        """Residual name -> the bank inputs and parameters its generator's equations name (a
+        superset of what its code reads, from the model alone: no plan is built). A change of
+        signals or parameters outside this set leaves the residual bit for bit as it was."""
+        if self._reads is None:
+            sym = self.model.symbolic
+            assert sym is not None
+            eqs = {e.name: e for e in self.model.equations}
+            known = set(self.inputs) | set(self.parameters)
+            out = {}
+            for n, g in zip(self.names, self.generators, strict=True):
+                names: set[str] = set()
+                for e in g.mso:
+                    names.update(eqs[e].knowns)
+                    if e in sym.equations:
+                        names.update(sym.equations[e].names)
+                out[n] = frozenset(names & known)
+            self._reads = out
+        return dict(self._reads)
+
+    @property
     def plans(self) -> tuple[GeneratorPlan, ...]:
         """Evaluation plans, one per generator (built on first use)."""
         if self._plans is None:
@@ -283,6 +323,9 @@ class ResidualBank:
         *,
         backend: Backend | None = None,
         changes_from: tuple[float, Mapping[str, float]] | None = None,
+        only: Collection[str] | None = None,
+        checkpoint_at: float | None = None,
+        resume: BankCheckpoint | None = None,
     ) -> BankResult:
         """Evaluate every residual over a whole log (batch mode).
 
@@ -296,42 +339,113 @@ class ResidualBank:
             ``(t_c, changes)``: from the first sample at or after ``t_c`` the parameters in
             ``changes`` take their new values, every state carried over (a parameter fault
             that starts during the flight, as fault estimation and emulation need).
+        only
+            Evaluate only these residuals (the result holds only them): the C backend skips
+            the other generators, with bit-identical values for these (no generator reads
+            another's states), which is what a search over many hypotheses, each moving a
+            few signals (:attr:`reads`), needs.
+        checkpoint_at
+            Keep the state before the first sample at or after this time in the result's
+            ``checkpoint`` (C backend, a run of every residual; else None).
+        resume
+            A checkpoint of an earlier run: when this run has the same time, the same inputs
+            and parameters before the checkpoint (a parameter switch, if any, at or after it),
+            it starts there and takes the earlier samples from the checkpoint, bit for bit
+            what the whole run gives; otherwise the whole run is evaluated.
+            ``stats["resumed_at"]`` says which.
         """
         t, arrays = self._check(time, signals)
         use = backend or self.backend
         if use == "c" and self._c is None:
             raise SolverError("the C backend is not available")
+        keep = self.names
+        active = None
+        if only is not None:
+            wanted = set(only)
+            unknown = sorted(wanted - set(self.names))
+            if unknown:
+                raise SolverError(f"unknown residual '{unknown[0]}'{did_you_mean(unknown[0], self.names)}")
+            keep = tuple(n for n in self.names if n in wanted)
+            active = np.array([n in wanted for n in self.names], dtype=bool)
         t0 = _time.perf_counter()
-        if changes_from is None:
-            engine = self._c if use == "c" else self._python
-            res, flags = engine.run(t, arrays)
-        else:
+        switch: tuple[int, Mapping[str, float]] | None = None
+        if changes_from is not None:
             t_c, changes = changes_from
-            later = self.with_parameters(changes)
-            k = int(np.searchsorted(t, float(t_c), side="left"))
-            if use == "c":
-                assert self._c is not None and later._c is not None
-                res, flags = self._c.run(t, arrays, switch=(k, later._c.params))
+            switch = (int(np.searchsorted(t, float(t_c), side="left")), changes)
+        checkpoint = None
+        resumed = None
+        if use == "python":
+            if switch is None:
+                res, flags = self._python.run(t, arrays)
             else:
-                res, flags = self._python.run_switched(t, arrays, k, later.parameters)
+                later = self.with_parameters(switch[1])
+                res, flags = self._python.run_switched(t, arrays, switch[0], later.parameters)
+        else:
+            assert self._c is not None
+            c_switch = None if switch is None else (switch[0], self.with_parameters(switch[1])._c.params)
+            snap = None
+            if checkpoint_at is not None and active is None:
+                snap = int(np.searchsorted(t, float(checkpoint_at), side="left"))
+            start = None
+            if resume is not None and self._resumable(resume, t, arrays, switch):
+                start = (resume.index, resume.state)
+                resumed = resume.index
+            res, flags, state = self._c.run(t, arrays, c_switch, active, start=start, snapshot=snap)
+            if start is not None:
+                assert resume is not None
+                res[:, : resume.index] = resume.residuals
+                flags[:, : resume.index] = resume.flags
+            if state is not None and snap is not None:
+                checkpoint = BankCheckpoint(
+                    index=snap,
+                    state=state,
+                    kernel=self._c.so_path,
+                    params=self._c.params.copy(),
+                    time=t,
+                    inputs={k: v[:snap].copy() for k, v in arrays.items()},
+                    residuals=res[:, :snap].copy(),
+                    flags=flags[:, :snap].copy(),
+                )
         dt = _time.perf_counter() - t0
         duration = float(t[-1] - t[0]) if len(t) > 1 else 0.0
+        kept = flags if active is None else flags[active]
         return BankResult(
             time=t,
-            residuals={n: res[i] for i, n in enumerate(self.names)},
-            flags={n: flags[i] for i, n in enumerate(self.names)},
-            units=self.units,
+            residuals={n: res[i] for i, n in enumerate(self.names) if n in keep},
+            flags={n: flags[i] for i, n in enumerate(self.names) if n in keep},
+            units={n: u for n, u in self.units.items() if n in keep},
             stats={
                 "backend": use,
                 "seconds": dt,
                 "samples": len(t),
                 "x_real_time": duration / dt if dt > 0 else float("inf"),
-                "dls_fallbacks": int(((flags & FLAG_DLS) != 0).sum()),
-                "previous_value_fallbacks": int(((flags & FLAG_PREVIOUS) != 0).sum()),
-                "nonfinite": int(((flags & FLAG_NONFINITE) != 0).sum()),
-                "implicit_step_failures": int(((flags & FLAG_STEP) != 0).sum()),
+                "dls_fallbacks": int(((kept & FLAG_DLS) != 0).sum()),
+                "previous_value_fallbacks": int(((kept & FLAG_PREVIOUS) != 0).sum()),
+                "nonfinite": int(((kept & FLAG_NONFINITE) != 0).sum()),
+                "implicit_step_failures": int(((kept & FLAG_STEP) != 0).sum()),
                 "shared_free_steps": self._program.shared_steps if self._program is not None else None,
+                "resumed_at": resumed,
             },
+            checkpoint=checkpoint,
+        )
+
+    def _resumable(
+        self,
+        cp: BankCheckpoint,
+        t: np.ndarray,
+        arrays: Mapping[str, np.ndarray],
+        switch: tuple[int, Mapping[str, float]] | None,
+    ) -> bool:
+        """Does a run of ``(t, arrays, switch)`` see, before ``cp.index``, what ``cp``'s run saw?"""
+        assert self._c is not None
+        k = cp.index
+        return (
+            cp.kernel == self._c.so_path
+            and np.array_equal(cp.params, self._c.params)
+            and (switch is None or switch[0] >= k)
+            and len(t) == len(cp.time)
+            and np.array_equal(t, cp.time)
+            and all(np.array_equal(arrays[n][:k], v, equal_nan=True) for n, v in cp.inputs.items())
         )
 
     def stream(self, *, backend: Backend | None = None) -> Any:

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import ctypes
 import hashlib
+import itertools
 import json
 import os
 import re
@@ -239,7 +240,7 @@ class CBank:
         *,
         note_stale: bool = True,
     ) -> None:
-        gen = CSource(program, integrator)
+        gen = CSource(program, integrator, masked=True)
         self.source = gen.source()
         lib, so, self.so_digest = _load(self.source, note_stale=note_stale)
         x0 = [float(x) for g in program.generators for x in g.initial]
@@ -294,6 +295,16 @@ class CBank:
         self.x0[: len(x0)] = x0
         self.lib.bank_step.argtypes = [ctypes.c_void_p, ctypes.c_double, dptr, dptr, dptr, bptr]
         self.lib.bank_run.argtypes = [ctypes.c_void_p, ctypes.c_int, dptr, dptr, dptr, dptr, bptr]
+        self.lib.bank_run_masked.argtypes = [
+            ctypes.c_void_p,
+            ctypes.c_int,
+            dptr,
+            dptr,
+            dptr,
+            dptr,
+            bptr,
+            bptr,
+        ]
 
     def new_state(self) -> ctypes.Array:
         buf = ctypes.create_string_buffer(self._size)
@@ -301,10 +312,24 @@ class CBank:
         return buf
 
     def run(
-        self, t: np.ndarray, arrays: Mapping[str, np.ndarray], switch: tuple[int, np.ndarray] | None = None
-    ) -> tuple[np.ndarray, np.ndarray]:
-        """Residuals and flags; with ``switch = (k, params)`` the samples from ``k`` on are
-        evaluated with ``params``, the state carried over."""
+        self,
+        t: np.ndarray,
+        arrays: Mapping[str, np.ndarray],
+        switch: tuple[int, np.ndarray] | None = None,
+        active: np.ndarray | None = None,
+        *,
+        start: tuple[int, bytes] | None = None,
+        snapshot: int | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, bytes | None]:
+        """Residuals, flags and a state snapshot.
+
+        With ``switch = (k, params)`` the samples from ``k`` on are evaluated with ``params``,
+        the state carried over. With ``active`` (one flag per generator) only those generators
+        are evaluated (the others' rows are NaN). With ``start = (k, state)`` the run begins
+        at sample ``k`` from a state taken by an earlier run's ``snapshot`` at ``k`` (rows
+        before ``k`` are zero: the caller has them). ``snapshot = k`` returns the state as it
+        is before sample ``k`` (else None).
+        """
         n = len(t)
         u = np.zeros((n, self.nin))
         for k, name in enumerate(self.inputs):
@@ -313,15 +338,22 @@ class CBank:
         t = np.ascontiguousarray(t, dtype=float)
         r = np.zeros((max(1, self.ngen), n))
         f = np.zeros((max(1, self.ngen), n), dtype=np.uint8)
-        st = self.new_state()
+        k0 = 0 if start is None else int(start[0])
+        st = self.new_state() if start is None else ctypes.create_string_buffer(start[1], self._size)
         dp = ctypes.POINTER(ctypes.c_double)
-        k, later = (n, self.params) if switch is None else (max(0, min(n, int(switch[0]))), switch[1])
-        for lo, hi, params in ((0, k, self.params), (k, n, np.ascontiguousarray(later, dtype=float))):
-            if hi <= lo:
-                continue
+        ks, later = (n, self.params) if switch is None else (max(0, min(n, int(switch[0]))), switch[1])
+        later = np.ascontiguousarray(later, dtype=float)
+        mask = None
+        if active is not None:
+            mask = np.zeros(max(1, self.ngen), dtype=np.uint8)
+            mask[: self.ngen] = np.asarray(active, dtype=bool)
+        cuts = sorted({k0, n, *(c for c in (ks, snapshot) if c is not None and k0 < c < n)})
+        state: bytes | None = bytes(st.raw) if snapshot == k0 else None
+        for lo, hi in itertools.pairwise(cuts):
+            params = self.params if lo < ks else later
             rs = np.zeros((max(1, self.ngen), hi - lo))
             fs = np.zeros((max(1, self.ngen), hi - lo), dtype=np.uint8)
-            self.lib.bank_run(
+            args = (
                 st,
                 hi - lo,
                 np.ascontiguousarray(t[lo:hi]).ctypes.data_as(dp),
@@ -330,8 +362,14 @@ class CBank:
                 rs.ctypes.data_as(dp),
                 fs.ctypes.data_as(ctypes.POINTER(ctypes.c_ubyte)),
             )
+            if mask is None:
+                self.lib.bank_run(*args)
+            else:
+                self.lib.bank_run_masked(*args, mask.ctypes.data_as(ctypes.POINTER(ctypes.c_ubyte)))
             r[:, lo:hi], f[:, lo:hi] = rs, fs
-        return r[: self.ngen], f[: self.ngen]
+            if hi == snapshot:
+                state = bytes(st.raw)
+        return r[: self.ngen], f[: self.ngen], state
 
     def stream(self) -> CStream:
         return CStream(self)

@@ -381,11 +381,10 @@ def _alarms(x: np.ndarray, fit: FaultFit, c: Any, ta: float, angle: bool) -> boo
 def _run(
     bank: Any, fit: FaultFit, signals: Mapping[str, np.ndarray], changes: Mapping[str, float]
 ) -> dict[str, np.ndarray]:
-    res = bank.run(
-        fit.time,
-        {k: np.asarray(v)[fit.keep] for k, v in signals.items() if k in bank.inputs},
-        changes_from=(fit.onset, changes) if changes else None,
-    )
+    window = {k: np.asarray(v)[fit.keep] for k, v in signals.items() if k in bank.inputs}
+    if bank is fit.bank and not fit.changes:  # only the residuals the fault moves are run again
+        return fit.residuals(window, changes)
+    res = bank.run(fit.time, window, changes_from=(fit.onset, changes) if changes else None)
     return {n: np.asarray(res.residuals[n], dtype=float) for n in bank.names}
 
 

@@ -238,3 +238,93 @@ def test_results_and_plot_axes_carry_the_residual_units() -> None:
     assert [a.get_ylabel() for a in axes] == [f"{bank.names[0]} [m]", f"{bank.names[1]} [?]"]
     assert axes[-1].get_xlabel() == "time [s]"
     plt.close("all")
+
+
+@pytest.mark.parametrize(("name", "sim"), [("three_tank", three_tank), ("pd_mass_fixed", pd_mass)])
+def test_only_some_residuals_bit_for_bit(request, name, sim) -> None:
+    """``run(only=...)`` evaluates a subset (the C backend skips the other generators) and
+    gives exactly the full run's numbers for it, with and without a parameter switch; and a
+    signal or parameter outside a residual's :attr:`reads` leaves it bit for bit as it was
+    (what fault estimation relies on to run only the residuals a hypothesis moves). The
+    Python backend evaluates every generator and keeps the asked ones."""
+    from fdi.numeric.cback import compiler_available
+
+    if not compiler_available():
+        pytest.skip("no C compiler")
+    backend = "c"
+    model = request.getfixturevalue(name)
+    gens = valid_generators(model)
+    t, sig = sim(model.symbolic.parameters)
+    noisy = {k: v + 0.01 * np.random.default_rng(3).standard_normal(len(v)) for k, v in sig.items()}
+    bank = ResidualBank(model, gens, backend=backend)
+    full = bank.run(t, noisy)
+    some = bank.names[::2]
+    part = bank.run(t, noisy, only=some)
+    assert set(part.residuals) == set(some)
+    for n in some:
+        assert np.array_equal(part[n], full[n], equal_nan=True) and np.array_equal(
+            part.flags[n], full.flags[n]
+        )
+    p0 = sorted(bank.parameters)[0]
+    change = (t[len(t) // 2], {p0: 1.5 * bank.parameters[p0]})
+    switched = bank.run(t, noisy, changes_from=change)
+    assert all(
+        np.array_equal(bank.run(t, noisy, changes_from=change, only=[n])[n], switched[n], equal_nan=True)
+        for n in bank.names
+    )
+    reads = bank.reads
+    assert all(reads[n] <= set(bank.inputs) | set(bank.parameters) for n in bank.names)
+    for k in bank.inputs:
+        moved = bank.run(t, {**noisy, k: noisy[k] + 0.3})
+        for n in bank.names:
+            if k not in reads[n]:
+                assert np.array_equal(moved[n], full[n], equal_nan=True), (n, k)
+        assert any(k in reads[n] for n in bank.names)  # every input is read by some residual
+    for n in bank.names:
+        unread = [p for p in bank.parameters if p not in reads[n]]
+        if unread:
+            again = bank.run(
+                t, noisy, changes_from=(t[1], {p: 2.0 * bank.parameters[p] + 1.0 for p in unread})
+            )
+            assert np.array_equal(again[n], full[n], equal_nan=True), n
+    with pytest.raises(SolverError, match="unknown residual 'nope'"):
+        bank.run(t, noisy, only=["nope"])
+
+
+def test_resume_from_a_checkpoint_bit_for_bit(three_tank) -> None:
+    """A run that changes nothing before a checkpoint resumes there and gives the whole run's
+    numbers exactly; one that changes an earlier sample, or switches a parameter before it,
+    is evaluated whole (and still right)."""
+    from fdi.numeric.cback import compiler_available
+
+    if not compiler_available():
+        pytest.skip("no C compiler")
+    gens = valid_generators(three_tank)
+    t, sig = three_tank_sim(three_tank.symbolic.parameters)
+    noisy = {k: v + 0.01 * np.random.default_rng(5).standard_normal(len(v)) for k, v in sig.items()}
+    bank = ResidualBank(three_tank, gens, backend="c")
+    t_c = float(t[len(t) // 2])
+    base = bank.run(t, noisy, checkpoint_at=t_c)
+    cp = base.checkpoint
+    assert cp is not None and t[cp.index] >= t_c > t[cp.index - 1]
+    k = cp.index
+    p0 = sorted(bank.parameters)[0]
+    after = {**noisy, bank.inputs[0]: np.where(t >= t_c, noisy[bank.inputs[0]] + 0.2, noisy[bank.inputs[0]])}
+    before = {**noisy, bank.inputs[0]: noisy[bank.inputs[0]] + 0.2}
+    cases = [
+        (after, None, k),
+        (noisy, (t_c, {p0: 1.4 * bank.parameters[p0]}), k),
+        (after, (float(t[k + 5]), {p0: 0.7 * bank.parameters[p0]}), k),
+        (before, None, None),
+        (noisy, (float(t[k - 5]), {p0: 1.4 * bank.parameters[p0]}), None),
+    ]
+    for signals, change, resumed in cases:
+        whole = bank.run(t, signals, changes_from=change)
+        again = bank.run(t, signals, changes_from=change, resume=cp)
+        assert again.stats["resumed_at"] == resumed
+        for n in bank.names:
+            assert np.array_equal(again[n], whole[n], equal_nan=True), n
+            assert np.array_equal(again.flags[n], whole.flags[n]), n
+        part = bank.run(t, signals, changes_from=change, resume=cp, only=bank.names[:1])
+        assert np.array_equal(part[bank.names[0]], whole[bank.names[0]], equal_nan=True)
+    assert bank.run(t, noisy, checkpoint_at=t_c, only=bank.names[:1]).checkpoint is None  # a partial state
