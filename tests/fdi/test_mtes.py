@@ -6,7 +6,7 @@ import random
 import warnings
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, reject, settings
 from hypothesis import strategies as st
 
 from fdi.model.fdt import fdt_rows_to_names, to_fdt
@@ -24,11 +24,24 @@ def _fault_rows(m: StructuralModel) -> frozenset[int]:
     return frozenset(i for i, e in enumerate(m.equations) if e.faults)
 
 
-def _reference_mtes(m: StructuralModel) -> list[frozenset[int]]:
-    """The DX-10 lattice search, one class removal at a time (the FDT algorithm)."""
+class _LatticeTooLarge(Exception):
+    pass
+
+
+def _reference_mtes(m: StructuralModel, max_nodes: int | None = None) -> list[frozenset[int]]:
+    """The DX-10 lattice search, one class removal at a time (the FDT algorithm); with
+    ``max_nodes``, :class:`_LatticeTooLarge` once it has visited that many PSO sets."""
     engine = PSOEngine(m)
     plus, _ = engine.plus(range(m.n_equations))
-    return list(krysander_mtes(engine, plus, _fault_rows(m)))
+    visited = 0
+
+    def tick() -> None:
+        nonlocal visited
+        visited += 1
+        if max_nodes is not None and visited > max_nodes:
+            raise _LatticeTooLarge
+
+    return list(krysander_mtes(engine, plus, _fault_rows(m), tick=tick))
 
 
 def _ours(m: StructuralModel) -> list[frozenset[int]]:
@@ -51,9 +64,17 @@ def mid_models(draw) -> StructuralModel:
 @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mid_models())
 def test_mtes_equal_the_lattice_search(m) -> None:
+    """150 models whose reference lattice has at most 20,000 PSO sets (a few drawn models have
+    1e5, and the reference, not ours, then takes 20 s: those are drawn again; the mid-sized
+    model below is checked against FDT instead). A node count, not a time: the same examples
+    on every machine."""
+    try:
+        reference = _reference_mtes(m, max_nodes=20_000)
+    except _LatticeTooLarge:
+        reject()
     ours = _ours(m)
     assert len(ours) == len(set(ours)), "an MTES was produced twice"
-    assert set(ours) == set(_reference_mtes(m))
+    assert set(ours) == set(reference)
 
 
 def test_mtes_of_a_mid_sized_model_equal_fdt() -> None:
