@@ -132,7 +132,7 @@ class FaultModel:
             A target the bank cannot express (not an input, or no parameter of its kernel).
         """
         if self.kind == "scale":
-            used = set(bank.program.parameters) if hasattr(bank, "program") else set(bank.parameters)
+            used = set(bank.used_parameters) if hasattr(bank, "used_parameters") else set(bank.parameters)
             out: list[str] = []
             for pattern in self.targets:
                 hit = [p for p in fnmatch.filter(sorted(bank.parameters), pattern) if p in used]

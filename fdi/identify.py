@@ -378,7 +378,7 @@ def identify(
     for p in prior_std:
         if p not in params0:
             raise AnalysisError(f"no parameter '{p}' in the bank{did_you_mean(p, params0)}")
-    used = set(bank.program.parameters) if hasattr(bank, "program") else set(params0)
+    used = set(bank.used_parameters) if hasattr(bank, "used_parameters") else set(params0)
     names = [p for p in params0 if prior_std.get(p, 0.0) > 0 and p in used]
     prob = _Problem(bank, fit, skip, frozenset(wrap), remove_offset, decimate)
     at_prior = prob.residuals(params0)

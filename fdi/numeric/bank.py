@@ -253,6 +253,14 @@ class ResidualBank:
         return dict(self._units)
 
     @property
+    def used_parameters(self) -> tuple[str, ...]:
+        """The parameters the bank's code reads (its kernel's table: no plan is built when the
+        kernel comes from the cache)."""
+        if self._c is not None:
+            return tuple(self._c.parameter_names)
+        return tuple(self.program.parameters)
+
+    @property
     def reads(self) -> dict[str, frozenset[str]]:
         """Residual name -> the bank inputs and parameters its generator's equations name (a
         superset of what its code reads, from the model alone: no plan is built). A change of

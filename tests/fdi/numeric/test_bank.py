@@ -328,3 +328,20 @@ def test_resume_from_a_checkpoint_bit_for_bit(three_tank) -> None:
         part = bank.run(t, signals, changes_from=change, resume=cp, only=bank.names[:1])
         assert np.array_equal(part[bank.names[0]], whole[bank.names[0]], equal_nan=True)
     assert bank.run(t, noisy, checkpoint_at=t_c, only=bank.names[:1]).checkpoint is None  # a partial state
+
+
+def test_used_parameters_come_from_the_cached_kernel(three_tank) -> None:
+    """A bank whose kernel comes from the cache answers ``used_parameters`` (what fault models
+    and identification resolve their targets against) without building its plans (sympy work
+    that took 1.6 s of prop_blade's fault estimation), and the answer is the program's."""
+    from fdi.numeric.cback import compiler_available
+
+    if not compiler_available():
+        pytest.skip("no C compiler")
+    gens = valid_generators(three_tank)
+    ResidualBank(three_tank, gens, backend="c")  # compiled, or already in the cache
+    bank = ResidualBank(three_tank, gens, backend="c")  # from the cache
+    used = bank.used_parameters
+    assert bank._program is None and bank._plans is None
+    assert used == tuple(bank.program.parameters) and set(used) <= set(bank.parameters)
+    assert ResidualBank(three_tank, gens, backend="python").used_parameters == used
