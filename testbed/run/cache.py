@@ -178,7 +178,7 @@ def write_json_atomic(path: Path, data: Any) -> None:
         raise
 
 
-def all_generators(model: StructuralModel, shipped: Path) -> tuple[list[str], list[ResidualGenerator]]:
+def all_generators(model: StructuralModel) -> tuple[list[str], list[ResidualGenerator]]:
     """Every valid generator the fault-driven search finds on the well-conditioned var_s
     (``bank: all``), cached by model hash; a damaged cache entry is rebuilt."""
     from fdi.errors import ModelError

@@ -230,7 +230,7 @@ def resolve_bank(
     if choice.kind == "all":
         from .cache import all_generators
 
-        names, gens = all_generators(model, path)
+        names, gens = all_generators(model)
         return names, gens, f"all valid generators of the fault-driven search ({len(gens)})"
     names = []
     gens = []
