@@ -506,15 +506,17 @@ class FaultFit:
         base_raw = getattr(self, "_base_raw", None)
         if base_raw is None:
             return None
+        from .numeric.bank import same_bits
+
         moved = {
             k
             for k, v in signals.items()
-            if k in self.bank.inputs
-            and v is not self.signals.get(k)
-            and not np.array_equal(v, self.signals[k], equal_nan=True)
+            if k in self.bank.inputs and v is not self.signals.get(k) and not same_bits(v, self.signals[k])
         }
         now = {**self.bank.parameters, **self.changes}
-        moved |= {p for p, v in merged.items() if not (now.get(p) == v)}
+        if any(p not in now for p in merged):
+            return None  # an unknown parameter: the whole run says so
+        moved |= {p for p, v in merged.items() if not same_bits(np.array(float(v)), np.array(float(now[p])))}
         reads = self.bank.reads
         return [n for n in self.bank.names if reads[n] & moved]
 

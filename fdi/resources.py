@@ -123,7 +123,7 @@ def cache_root() -> Path:
 
     root = os.environ.get("FDI_CACHE_DIR")
     if root:
-        return Path(root)
+        return Path(root).absolute()  # a relative one is taken from where the process started
     xdg = os.environ.get("XDG_CACHE_HOME")
     base = Path(xdg) if xdg and Path(xdg).is_absolute() else Path.home() / ".cache"
     return base / "fdi-testbed"

@@ -55,10 +55,14 @@ def _cache_with_kernels(root: Path, kernels: Path) -> Path:
     """A cache folder at ``root`` whose ``kernels/`` is ``kernels`` (compiled once per machine,
     checked before every load, so sharing them cannot change a result)."""
     root.mkdir(parents=True, exist_ok=True)
-    kernels.mkdir(parents=True, exist_ok=True)
     link = root / "kernels"
     try:
-        link.symlink_to(kernels, target_is_directory=True)
+        kernels.mkdir(parents=True, exist_ok=True)
+    except OSError:  # the user's cache cannot be written (a read-only home): the session's own
+        link.mkdir(exist_ok=True)
+        return root
+    try:
+        link.symlink_to(kernels.absolute(), target_is_directory=True)
     except FileExistsError:  # another worker made it
         pass
     return root
@@ -85,13 +89,4 @@ def private_cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     """A cache folder of this test alone (for tests that damage or count cache entries)."""
     root = _cache_with_kernels(tmp_path / "private-cache", _KERNELS)
     monkeypatch.setenv("FDI_CACHE_DIR", str(root))
-    return root
-
-
-@pytest.fixture(scope="session")
-def shared_results(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A results root shared by the whole session, across pytest-xdist workers (the runs that
-    one test writes and another reads)."""
-    root = _shared_base(tmp_path_factory) / "shared-results"
-    root.mkdir(parents=True, exist_ok=True)
     return root

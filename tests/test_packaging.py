@@ -71,7 +71,9 @@ def _run(cmd: list[str], cwd: Path, env: dict[str, str], timeout: float = 600) -
 
 
 @pytest.mark.slow
-def test_installed_wheel_runs_from_another_folder(tmp_path: Path) -> None:
+def test_installed_wheel_runs_from_another_folder(tmp_path: Path, private_cache: Path) -> None:
+    # a cache folder of its own: the installed copy's sources are the repository's, so the
+    # session's calibration of prop_blade would serve it, and its run would not fly
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
     source = tmp_path / "source"  # a copy: the build leaves build/ and *.egg-info behind
     source.mkdir()

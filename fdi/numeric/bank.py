@@ -85,6 +85,13 @@ class BankResult:
         return axes
 
 
+def same_bits(a: np.ndarray, b: np.ndarray) -> bool:
+    """The same shape, dtype and bytes (so -0.0 is not 0.0, and a NaN equals itself): what
+    "the same input" means for a run that must give the same numbers bit for bit."""
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+
+
 @dataclass(frozen=True, eq=False)
 class BankCheckpoint:
     """The compiled bank's state before sample ``index`` of a full run (``run(checkpoint_at=)``),
@@ -96,6 +103,7 @@ class BankCheckpoint:
     state: bytes
     kernel: str
     params: np.ndarray
+    initial: np.ndarray  #: the initial states (data of the kernel, not in its file)
     time: np.ndarray
     inputs: Mapping[str, np.ndarray]  #: each input's samples before ``index``
     residuals: np.ndarray  #: (generators, index) residuals before ``index``
@@ -394,10 +402,14 @@ class ResidualBank:
             snap = None
             if checkpoint_at is not None and active is None:
                 snap = int(np.searchsorted(t, float(checkpoint_at), side="left"))
+                if switch is not None and switch[0] < snap:
+                    snap = None  # a state past a parameter switch is no fault-free state
             start = None
             if resume is not None and self._resumable(resume, t, arrays, switch):
                 start = (resume.index, resume.state)
                 resumed = resume.index
+                if snap is not None and snap < resume.index:
+                    snap = None
             res, flags, state = self._c.run(t, arrays, c_switch, active, start=start, snapshot=snap)
             if start is not None:
                 assert resume is not None
@@ -409,7 +421,8 @@ class ResidualBank:
                     state=state,
                     kernel=self._c.so_path,
                     params=self._c.params.copy(),
-                    time=t,
+                    initial=self._c.x0.copy(),
+                    time=t.copy(),
                     inputs={k: v[:snap].copy() for k, v in arrays.items()},
                     residuals=res[:, :snap].copy(),
                     flags=flags[:, :snap].copy(),
@@ -449,11 +462,12 @@ class ResidualBank:
         k = cp.index
         return (
             cp.kernel == self._c.so_path
-            and np.array_equal(cp.params, self._c.params)
+            and same_bits(cp.params, self._c.params)
+            and same_bits(cp.initial, self._c.x0)
             and (switch is None or switch[0] >= k)
-            and len(t) == len(cp.time)
-            and np.array_equal(t, cp.time)
-            and all(np.array_equal(arrays[n][:k], v, equal_nan=True) for n, v in cp.inputs.items())
+            and same_bits(t, cp.time)
+            and set(cp.inputs) == set(arrays)
+            and all(same_bits(arrays[n][:k], v) for n, v in cp.inputs.items())
         )
 
     def stream(self, *, backend: Backend | None = None) -> Any:

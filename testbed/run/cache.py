@@ -4,7 +4,8 @@ Nothing is cached in the working directory or in a results folder.
 
 A calibration is keyed by everything it depends on: the scenario minus its faults, name and
 description (the root seed included), the model's structure hash, the bank, and the code
-version (a digest of the sources that shape flights, residuals and thresholds). The entry's
+version (a digest of every Python source of both packages and the aircraft data: the cache
+folder is shared by every checkout and installed copy). The entry's
 file is named by that key alone (``calibration-<key>.json``), so renaming a scenario reuses
 its calibration.
 
@@ -30,19 +31,13 @@ from fdi.resgen import ResidualGenerator
 from fdi.resgen.bankspec import load_bank_spec, structure_hash, write_bank_spec
 
 #: Sources whose change invalidates every calibration: (installed package, glob inside it).
+#: Every Python file of both packages (the cache folder is shared by every checkout and
+#: installed copy of a user, so a whitelist that misses one file would serve one version's
+#: thresholds to another), and the aircraft data.
 CODE_GLOBS = (
-    ("testbed", "truth/**/*.py"),
-    ("testbed", "signals/*.py"),
-    ("testbed", "run/unit.py"),
-    ("testbed", "run/flights.py"),
-    ("testbed", "run/calibrate/*.py"),
-    ("testbed", "run/detect/*.py"),
-    ("testbed", "run/isolate/estimation.py"),
-    ("testbed", "replay/flight.py"),
-    ("fdi", "fault_estimation.py"),
-    ("fdi", "identify.py"),
-    ("fdi", "noise.py"),
-    ("fdi", "numeric/**/*.py"),
+    ("testbed", "**/*.py"),
+    ("fdi", "**/*.py"),
+    ("fdi", "mso/*.c"),
     ("testbed.data.aircraft", "**/*.xml"),
     ("testbed.data.aircraft", "**/*.yaml"),
 )
@@ -186,7 +181,7 @@ def all_generators(model: StructuralModel) -> tuple[list[str], list[ResidualGene
     from fdi.resgen.selection import select_residual_generators
 
     folder = banks_dir()
-    path = folder / f"bank-all-{model.name}-{structure_hash(model)}-wc.json"
+    path = folder / f"bank-all-{model.name}-{structure_hash(model)}-{code_version()}-wc.json"
     if path.is_file():
         try:
             return load_bank_spec(path, model)
@@ -194,8 +189,24 @@ def all_generators(model: StructuralModel) -> tuple[list[str], list[ResidualGene
             note(f"bank cache entry {path} is unusable ({exc}); rebuilding")
     edges = singular_edges(model)
     sel = select_residual_generators(well_conditioned(model, edges))
-    folder.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:  # the cache is an optimisation: say so and carry on
+        note(
+            f"cannot write the bank cache in {folder} ({exc.strerror or exc}); it is searched again next time"
+        )
+        tmp_dir = Path(tempfile.mkdtemp())
+        try:
+            spec = tmp_dir / path.name
+            write_bank_spec(
+                model, sel.candidates, spec, selection={"method": "all candidates"}, excluded_edges=edges
+            )
+            return load_bank_spec(spec, model)
+        finally:
+            import shutil
+
+            shutil.rmtree(tmp_dir, ignore_errors=True)
     os.close(fd)
     try:
         write_bank_spec(

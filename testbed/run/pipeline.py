@@ -209,7 +209,12 @@ def cached(
             progress(f"calibration: cached ({len(cal.seeds)} flights, {path})")
         return cal
     cal = make()
-    write_checked_json(path, {"key": key, "calibration": cal.to_json()})
+    try:
+        write_checked_json(path, {"key": key, "calibration": cal.to_json()})
+    except OSError as exc:  # the cache is an optimisation: the calibration is kept, with a note
+        note(
+            f"cannot write the calibration cache {path} ({exc.strerror or exc}); it is flown again next time"
+        )
     return cal
 
 

@@ -328,6 +328,26 @@ def test_resume_from_a_checkpoint_bit_for_bit(three_tank) -> None:
         part = bank.run(t, signals, changes_from=change, resume=cp, only=bank.names[:1])
         assert np.array_equal(part[bank.names[0]], whole[bank.names[0]], equal_nan=True)
     assert bank.run(t, noisy, checkpoint_at=t_c, only=bank.names[:1]).checkpoint is None  # a partial state
+    # a state taken past a parameter switch is not the fault-free one: no checkpoint
+    early = (float(t[k // 2]), {p0: 3.0 * bank.parameters[p0]})
+    assert bank.run(t, noisy, changes_from=early, checkpoint_at=t_c).checkpoint is None
+    # another bank on the same kernel file but other initial states does not resume from it
+    x0 = {s: 0.5 for g in bank.program.generators for s in g.state_names}
+    other = ResidualBank(three_tank, gens, backend="c", initial=x0)
+    mine = other.run(t, after)
+    theirs = other.run(t, after, resume=cp)
+    assert theirs.stats["resumed_at"] is None
+    assert all(np.array_equal(theirs[n], mine[n], equal_nan=True) for n in other.names)
+    # -0.0 is not 0.0 for a run that must be bit for bit (atan2 and 1/x tell them apart)
+    from fdi.numeric.bank import same_bits
+
+    assert not same_bits(np.array([0.0, 1.0]), np.array([-0.0, 1.0]))
+    assert same_bits(np.array([np.nan]), np.array([np.nan]))
+    signed = {**noisy, bank.inputs[0]: noisy[bank.inputs[0]].copy()}
+    signed[bank.inputs[0]][0] = 0.0
+    zero = bank.run(t, signed, checkpoint_at=t_c).checkpoint
+    signed[bank.inputs[0]][0] = -0.0
+    assert bank.run(t, signed, resume=zero).stats["resumed_at"] is None
 
 
 def test_used_parameters_come_from_the_cached_kernel(three_tank) -> None:

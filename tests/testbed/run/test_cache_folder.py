@@ -35,3 +35,22 @@ def test_the_all_bank_is_cached_in_banks_and_rebuilt_when_damaged(
     err = capsys.readouterr().err
     assert again == names and "bank cache entry" in err and "rebuilding" in err
     assert all_generators(three_tank)[0] == names and capsys.readouterr().err == ""
+
+
+def test_a_calibration_cache_that_cannot_be_written_costs_only_a_note(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The cache is an optimisation, like the kernel cache: a calibration that cannot be
+    stored (here its folder is a file) is returned with a note, not lost in a traceback."""
+    from testbed.run.pipeline import cached
+
+    class Made:
+        def to_json(self) -> dict:
+            return {"made": True}
+
+    (tmp_path / "afile").write_text("x")
+    made = Made()
+    got = cached(tmp_path / "afile" / "calibration-k.json", "k", ("r1",), lambda: made, None)  # type: ignore[arg-type,return-value]
+    assert got is made
+    err = capsys.readouterr().err
+    assert "cannot write the calibration cache" in err and "flown again next time" in err
