@@ -252,6 +252,13 @@ class FaultEstimate:
         }
 
 
+def _same_bits(a: np.ndarray, b: np.ndarray) -> bool:
+    """The same shape, dtype and bytes (-0.0 is not 0.0): as ``fdi.numeric.bank.same_bits``,
+    which this layer may not import."""
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+
+
 def _f(x: float, nd: int = 6) -> float | None:
     return None if not math.isfinite(x) else float(f"{x:.{nd}g}")
 
@@ -506,17 +513,15 @@ class FaultFit:
         base_raw = getattr(self, "_base_raw", None)
         if base_raw is None:
             return None
-        from .numeric.bank import same_bits
-
         moved = {
             k
             for k, v in signals.items()
-            if k in self.bank.inputs and v is not self.signals.get(k) and not same_bits(v, self.signals[k])
+            if k in self.bank.inputs and v is not self.signals.get(k) and not _same_bits(v, self.signals[k])
         }
         now = {**self.bank.parameters, **self.changes}
         if any(p not in now for p in merged):
             return None  # an unknown parameter: the whole run says so
-        moved |= {p for p, v in merged.items() if not same_bits(np.array(float(v)), np.array(float(now[p])))}
+        moved |= {p for p, v in merged.items() if not _same_bits(np.array(float(v)), np.array(float(now[p])))}
         reads = self.bank.reads
         return [n for n in self.bank.names if reads[n] & moved]
 

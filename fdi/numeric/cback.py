@@ -37,7 +37,10 @@ from .csource import CSource
 from .program import BankProgram
 from .pyback import Integrator
 
-CFLAGS = ["-O2", "-fPIC", "-shared", "-fno-math-errno", "-fno-trapping-math"]
+# -ffp-contract=off: no fused multiply-add where the source has none (GCC fuses by default where
+# the target has FMA), so a kernel gives the numbers its C says on every machine, and a masked
+# or resumed run the whole run's
+CFLAGS = ["-O2", "-fPIC", "-shared", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off"]
 
 
 def compiler() -> str | None:
