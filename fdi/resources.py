@@ -66,14 +66,26 @@ def model_path(value: str | Path) -> Path:
     ModelError
         For a bare name that names no packaged model (with a did-you-mean hint).
     """
+    return packaged_file(value, ".yaml", "model")
+
+
+def packaged_file(value: str | Path, suffix: str, what: str) -> Path:
+    """``<name>`` -> ``<name><suffix>`` among the packaged models' files when ``value`` is a
+    bare name that is not a file here; anything else is a path, returned as is.
+
+    Raises
+    ------
+    ModelError
+        For a bare name that names no packaged ``what`` (with a did-you-mean hint).
+    """
     text = str(value)
     if not is_bare_name(text) or Path(text).is_file():
         return Path(value)
-    path = models_dir() / f"{text}.yaml"
+    path = models_dir() / f"{text}{suffix}"
     if not path.is_file():
         known = packaged_models()
         raise ModelError(
-            f"no packaged model '{text}'{did_you_mean(text, known)} (packaged: {', '.join(known)}; "
+            f"no packaged {what} '{text}'{did_you_mean(text, known)} (packaged models: {', '.join(known)}; "
             "or give a file path)"
         )
     return path

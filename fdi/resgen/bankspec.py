@@ -23,7 +23,7 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
-from ..errors import ModelError, did_you_mean
+from ..errors import ModelError
 from ..model.conditioning import SingularEdge, singular_edges, well_conditioned
 from ..model.structural import StructuralModel
 from .generator import ResidualGenerator, residual_generator
@@ -131,19 +131,9 @@ def bank_path(value: str | Path) -> Path:
     ModelError
         For a bare name that names no packaged model (with a did-you-mean hint).
     """
-    from ..resources import is_bare_name, models_dir, packaged_models
+    from ..resources import packaged_file
 
-    text = str(value)
-    if not is_bare_name(text) or Path(text).is_file():
-        return Path(value)
-    path = models_dir() / f"{text}.bank.json"
-    if not path.is_file():
-        known = packaged_models()
-        raise ModelError(
-            f"no packaged bank '{text}'{did_you_mean(text, known)} (packaged models: {', '.join(known)}; "
-            "or give a file path)"
-        )
-    return path
+    return packaged_file(value, ".bank.json", "bank")
 
 
 def load_bank_spec(path: str | Path, model: StructuralModel) -> tuple[list[str], list[ResidualGenerator]]:
