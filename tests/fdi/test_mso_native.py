@@ -80,17 +80,17 @@ def _answer(stdout: str) -> dict:
     return {k: v for k, v in json.loads(stdout).items() if k not in TIMED}
 
 
+def _analyze(kernels: Path) -> subprocess.CompletedProcess[str]:
+    """``testbed analyze`` in a fresh process whose cache folder holds ``kernels``."""
+    env = {**os.environ, "FDI_CACHE_DIR": str(kernels.parent)}
+    return subprocess.run(ANALYZE, env=env, capture_output=True, text=True, timeout=300)
+
+
 @pytest.fixture(scope="module")
 def compiled(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
     """A kernel cache holding a freshly compiled MSO core, and the analysis it gave."""
     cache = tmp_path_factory.mktemp("cache") / "kernels"
-    first = subprocess.run(
-        ANALYZE,
-        env={**os.environ, "FDI_CACHE_DIR": str(cache.parent)},
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    first = _analyze(cache)
     assert first.returncode == 0, first.stderr
     return cache, _answer(first.stdout)
 
@@ -110,13 +110,7 @@ def test_a_damaged_core_in_the_cache_is_rebuilt_not_loaded(compiled, tmp_path, d
         so.write_bytes(data[:-16] + bytes(16))
     else:
         so.with_name(so.name + ".json").unlink()
-    again = subprocess.run(
-        ANALYZE,
-        env={**os.environ, "FDI_CACHE_DIR": str(cache.parent)},
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    again = _analyze(cache)
     assert again.returncode == 0, again.stderr  # not -7 (SIGBUS), not a traceback
     assert "MSO core cache" in again.stderr and "rebuilding" in again.stderr
     assert so.read_bytes() == data  # the same core, compiled again
