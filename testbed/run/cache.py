@@ -18,6 +18,7 @@ key says or fails its checksum is rebuilt, with a one-line note on stderr
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -43,8 +44,10 @@ CODE_GLOBS = (
 )
 
 
+@functools.cache
 def code_version() -> str:
-    """Digest of the source files a calibration depends on."""
+    """Digest of the source files a calibration depends on (read once per process: every
+    calibration key and ``bank: all`` entry asks for it)."""
     import hashlib
 
     from testbed import __version__
