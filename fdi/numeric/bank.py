@@ -134,6 +134,11 @@ class ResidualBank:
     backend : {"auto", "c", "python"}
         "c" generates C code for the whole bank, compiled once and cached on disk; "python" is
         the reference backend; "auto" uses C when a compiler is available.
+    observers : mapping of str to sequence of float, optional
+        Residual id -> output-injection gain K, one per state of its generator (in
+        ``generator.dynamic`` order): that generator integrates ``x' = f - K r``
+        (:func:`fdi.numeric.observer.observer_plan`). The gains are kernel parameters:
+        :meth:`with_gains` changes them without compiling again.
 
     Raises
     ------
@@ -165,6 +170,7 @@ class ResidualBank:
         integrator: Integrator = "rk4",
         initial: Mapping[str, float] | None = None,
         backend: Backend = "auto",
+        observers: Mapping[str, Sequence[float]] | None = None,
     ) -> None:
         if integrator not in INTEGRATORS:
             raise SolverError(f"unknown integrator '{integrator}'{did_you_mean(integrator, INTEGRATORS)}")
@@ -187,6 +193,8 @@ class ResidualBank:
         self.parameters = params
         self.integrator = integrator
         self._initial = dict(initial or {})
+        self.gains: dict[str, float] = self._gains(observers or {}, check_set=False)
+        self.observers: tuple[str, ...] = tuple(n for n in self.names if n in (observers or {}))
         self._plans: tuple[GeneratorPlan, ...] | None = None
         self._program: BankProgram | None = None
         self._python_bank: PythonBank | None = None
@@ -198,12 +206,63 @@ class ResidualBank:
             from . import cback
 
             key = self._cache_key(cback.code_version())
-            self._c = cback.kernel(key, lambda: self.program, params, integrator)
+            self._c = cback.kernel(key, lambda: self.program, {**params, **self.gains}, integrator)
             if self._c is None and backend == "c":
                 raise SolverError("backend 'c' requested but no C compiler (cc/gcc) was found")
         self.inputs: tuple[str, ...] = self._c.inputs if self._c is not None else self.program.inputs
         self.compile_seconds = _time.perf_counter() - t0
         self.backend = "c" if self._c is not None else "python"
+
+    def _gains(self, observers: Mapping[str, Sequence[float]], *, check_set: bool) -> dict[str, float]:
+        from .observer import GAIN_PREFIX, gain_name
+
+        unknown = sorted(set(observers) - set(self.names))
+        if unknown:
+            raise SolverError(
+                f"observer for unknown residual '{unknown[0]}'{did_you_mean(unknown[0], self.names)}"
+            )
+        if check_set and set(observers) != set(self.observers):
+            raise SolverError(
+                f"with_gains changes the gains of the bank's observers {list(self.observers)}, "
+                f"not which residuals have one (got {sorted(observers)}): build a new bank"
+            )
+        clash = [p for p in self.parameters if p.startswith(GAIN_PREFIX)]
+        if observers and clash:
+            raise SolverError(
+                f"model parameter '{clash[0]}' uses the observer gains' reserved prefix {GAIN_PREFIX}"
+            )
+        out = {}
+        for n, g in zip(self.names, self.generators, strict=True):
+            if n not in observers:
+                continue
+            k = [float(v) for v in observers[n]]
+            if len(k) != len(g.dynamic) or not all(np.isfinite(k)):
+                raise SolverError(
+                    f"observer of {n}: {len(g.dynamic)} finite gains needed (states {list(g.dynamic)}), got {k}"
+                )
+            out.update({gain_name(n, s): v for s, v in zip(g.dynamic, k, strict=True)})
+        return out
+
+    def with_gains(self, observers: Mapping[str, Sequence[float]]) -> ResidualBank:
+        """The same bank with other observer gains (the same residuals with an observer),
+        without compiling again.
+
+        Raises
+        ------
+        SolverError
+            For another set of residuals, or a gain vector of the wrong length.
+        """
+        import copy
+
+        other = copy.copy(self)
+        other.gains = self._gains(observers, check_set=True)
+        other._python_bank = None
+        if self._c is not None:
+            kernel = copy.copy(self._c)
+            values = {**self.parameters, **other.gains}
+            kernel.params = np.array([values[k] for k in kernel.parameter_names] or [0.0], dtype=float)
+            other._c = kernel
+        return other
 
     def with_parameters(self, changes: Mapping[str, float]) -> ResidualBank:
         """The same bank with some parameter values changed, without rebuilding anything: the
@@ -227,7 +286,8 @@ class ResidualBank:
         other._python_bank = None  # the reference backend reads its parameters when built
         if self._c is not None:
             kernel = copy.copy(self._c)
-            kernel.params = np.array([params[k] for k in kernel.parameter_names] or [0.0], dtype=float)
+            values = {**params, **self.gains}
+            kernel.params = np.array([values[k] for k in kernel.parameter_names] or [0.0], dtype=float)
             other._c = kernel
         return other
 
@@ -243,6 +303,7 @@ class ResidualBank:
             "integrator": self.integrator,
             "initial": sorted(self._initial.items()),
             "code": code,
+            **({"observers": list(self.observers)} if self.observers else {}),
         }
         return hashlib.sha256(json.dumps(payload).encode()).hexdigest()[:24]
 
@@ -264,9 +325,8 @@ class ResidualBank:
     def used_parameters(self) -> tuple[str, ...]:
         """The parameters the bank's code reads (its kernel's table: no plan is built when the
         kernel comes from the cache)."""
-        if self._c is not None:
-            return tuple(self._c.parameter_names)
-        return tuple(self.program.parameters)
+        names = self._c.parameter_names if self._c is not None else self.program.parameters
+        return tuple(p for p in names if p not in self.gains)
 
     @property
     def reads(self) -> dict[str, frozenset[str]]:
@@ -293,9 +353,13 @@ class ResidualBank:
     def plans(self) -> tuple[GeneratorPlan, ...]:
         """Evaluation plans, one per generator (built on first use)."""
         if self._plans is None:
-            self._plans = tuple(
-                build_plan(self.model, g, name=n) for g, n in zip(self.generators, self.names, strict=True)
-            )
+            from .observer import observer_plan
+
+            plans = []
+            for g, n in zip(self.generators, self.names, strict=True):
+                plan = build_plan(self.model, g, name=n)
+                plans.append(observer_plan(plan) if n in self.observers else plan)
+            self._plans = tuple(plans)
         return self._plans
 
     @property
@@ -308,7 +372,7 @@ class ResidualBank:
     @property
     def _python(self) -> PythonBank:
         if self._python_bank is None:  # lambdify is slow: build the reference backend on demand
-            self._python_bank = PythonBank(self.program, self.parameters, self.integrator)
+            self._python_bank = PythonBank(self.program, {**self.parameters, **self.gains}, self.integrator)
         return self._python_bank
 
     def _check(

@@ -135,7 +135,7 @@ def export_c(bank: ResidualBank, directory: str | Path, *, name: str = "residual
             "double",
             "rb_parameter_values",
             "RB_NPARAMETERS",
-            [c_double(bank.parameters[k]) for k in params],
+            [c_double({**bank.parameters, **bank.gains}[k]) for k in params],
         ),
         _table("char *const", "rb_residual_names", "RB_NRESIDUALS", [c_string(s) for s in residuals]),
         _table("char *const", "rb_state_names", "RB_NSTATES", [c_string(s) for s in states]),

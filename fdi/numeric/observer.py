@@ -1,0 +1,470 @@
+"""Observer-based residual generators: output injection into a generator's state equations.
+
+A generator of a semi-explicit index-1 MSO integrates its dynamic equations open loop,
+``x' = f(x, z)``, and evaluates its residual ``r = h(x, z)`` on the integrated states. Any model
+error or sensor bias that reaches ``f`` then drifts, without bound where ``f`` has an integrator
+(heading, course, position). The observer form feeds the residual back::
+
+    x' = f(x, z) - K r,        r = h(x, z)
+
+so the states track the measurements and the residual is the innovation (the observer residual
+generator of Frisk, Krysander and Jung, IFAC 2017, doi:10.1016/j.ifacol.2017.08.504, whose K the
+user supplies). Here K is designed: the steady-state Kalman gain of the generator linearised
+about an operating point, ``K = P H' / R`` with ``P`` from the continuous algebraic Riccati
+equation (:func:`scipy.linalg.solve_continuous_are`).
+
+The trade-off is explicit. An injection strong enough to stop a drift also absorbs a fault: for
+each fault of the generator, :func:`fault_retention` gives the fraction of its open-loop step
+response that the observer keeps after 1 s and 5 s. :func:`design_observer` takes the strongest
+Kalman injection that keeps a given fraction of every fault at a given time, and uses it only
+where the open-loop generator drifts (a marginal or unstable linearised mode).
+
+Semantics are those of :func:`observer_plan`: a plan transform, so the C kernel, the numpy
+backend, the streaming step and the C export all evaluate the same steps. The gains are
+parameters of the compiled kernel (:func:`gain_name`), so a new design never recompiles.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+import sympy as sp
+
+from ..errors import SolverError
+from ..model.structural import StructuralModel
+from .ir import Assign, GeneratorPlan, Step, step_inputs, step_outputs
+from .pyback import _compile, _CompiledStep, _solve
+
+GAIN_PREFIX = "K__"
+"""Reserved prefix of the gain parameters of observer generators."""
+INNOVATION = "obs__r"
+"""The plan variable holding the residual inside the observer's right-hand side."""
+
+
+def gain_name(generator: str, state: str) -> str:
+    """The kernel parameter holding the gain of ``state`` in generator ``generator``."""
+    return f"{GAIN_PREFIX}{generator}__{state}"
+
+
+def _injected(derivative: str) -> str:
+    return f"obs__{derivative}"
+
+
+def observer_plan(plan: GeneratorPlan) -> GeneratorPlan:
+    """The observer form of a dynamic generator's plan: ``x' = f - K r``, gains as parameters.
+
+    The steps the residual needs move from ``post`` into the right-hand side, the residual is
+    evaluated there as :data:`INNOVATION`, and each derivative gets one injected step
+    ``obs__dx = dx - K__<name>__<x> * obs__r``. With every gain zero the states are those of the
+    open-loop plan (the residual is then computed at every stage for nothing).
+
+    Raises
+    ------
+    SolverError
+        For a plan without states, or whose residual does not depend on them (no output to inject).
+    """
+    if not plan.states:
+        raise SolverError(f"generator {plan.name} has no dynamic states: an observer needs some")
+    dependent = set(plan.states)
+    for st in (*plan.rhs, *plan.post):
+        if step_inputs(st) & dependent:
+            dependent.update(step_outputs(st))
+    if not {str(s) for s in plan.residual.free_symbols} & dependent:
+        raise SolverError(
+            f"generator {plan.name}: its residual does not depend on its states, nothing to inject"
+        )
+    needed = {str(s) for s in plan.residual.free_symbols}
+    moved_rev: list[Step] = []
+    for st in reversed(plan.post):
+        if set(step_outputs(st)) & needed:
+            moved_rev.append(st)
+            needed.update(step_inputs(st))
+    moved = list(reversed(moved_rev))
+    post = tuple(st for st in plan.post if st not in moved)
+    r = sp.Symbol(INNOVATION, real=True)
+    steps: list[Step] = [*plan.rhs, *moved, Assign(INNOVATION, plan.residual, plan.generator.residual)]
+    derivs = []
+    for s, d in zip(plan.states, plan.derivatives, strict=True):
+        k = sp.Symbol(gain_name(plan.name, s), real=True)
+        steps.append(Assign(_injected(d), sp.Symbol(d, real=True) - k * r, "observer"))
+        derivs.append(_injected(d))
+    gains = tuple(gain_name(plan.name, s) for s in plan.states)
+    return replace(
+        plan,
+        rhs=tuple(steps),
+        post=post,
+        derivatives=tuple(derivs),
+        parameters=tuple(sorted({*plan.parameters, *gains})),
+    )
+
+
+# ---------------------------------------------------------------------------- linearisation
+@dataclass(frozen=True)
+class LinearGenerator:
+    """A generator linearised about one operating point.
+
+    ``x' = A x + E f``, ``r = H x + F f`` for small deviations of the states ``x`` and of the
+    faults ``f`` (one per fault-able equation of the MSO, as a deviation of the variable that
+    equation is solved for; of the residual itself for the residual equation).
+
+    Attributes
+    ----------
+    name : str
+    states : tuple of str
+    A : ndarray (n, n)
+    H : ndarray (n,)
+    E : ndarray (n, m)
+    F : ndarray (m,)
+    faults : tuple of str
+        The fault-able equations, the columns of ``E`` and ``F``.
+    """
+
+    name: str
+    states: tuple[str, ...]
+    A: np.ndarray
+    H: np.ndarray
+    E: np.ndarray
+    F: np.ndarray
+    faults: tuple[str, ...]
+
+    @property
+    def poles(self) -> np.ndarray:
+        """Eigenvalues of the open-loop generator's linearisation."""
+        return np.linalg.eigvals(self.A)
+
+
+class _PlanEvaluator:
+    """Scalar evaluation of one plan at one sample, with an optional bump on one variable."""
+
+    def __init__(self, plan: GeneratorPlan) -> None:
+        self.plan = plan
+        self.steps: list[_CompiledStep] = [
+            _compile(s, plan.guesses) for s in (*plan.free, *plan.rhs, *plan.post)
+        ]
+        syms = sorted({str(s) for s in plan.residual.free_symbols})
+        self.res_args = syms
+        self.res = sp.lambdify([sp.Symbol(a, real=True) for a in syms], plan.residual, modules="math")
+
+    def __call__(
+        self, base: Mapping[str, float], x: Sequence[float] | np.ndarray, bump: tuple[str, float] | None = None
+    ) -> tuple[np.ndarray, float]:
+        env = dict(base)
+        env.update(zip(self.plan.states, (float(v) for v in x), strict=True))
+        if bump is not None and bump[0] in env:
+            env[bump[0]] += bump[1]
+        for cs in self.steps:
+            c = cs.fresh()
+            if c.scal is not None:
+                env[c.outputs[0]] = float(c.scal(*[env[a] for a in c.args]))
+            else:
+                _solve(c, env)
+            if bump is not None and bump[0] in c.outputs:
+                env[bump[0]] += bump[1]
+        r = float(self.res(*[env[a] for a in self.res_args]))
+        if bump is not None and bump[0] == INNOVATION:
+            r += bump[1]
+        return np.array([env[d] for d in self.plan.derivatives], dtype=float), r
+
+
+def linearize(
+    model: StructuralModel,
+    plan: GeneratorPlan,
+    parameters: Mapping[str, float],
+    sample: Mapping[str, float],
+    state: Sequence[float] | None = None,
+    *,
+    rel_step: float = 1e-6,
+) -> LinearGenerator:
+    """Linearise an open-loop generator plan at one sample (central differences).
+
+    Parameters
+    ----------
+    model : StructuralModel
+        The model of the plan (it says which equations can fail).
+    plan : GeneratorPlan
+        An open-loop plan (:func:`fdi.numeric.ir.build_plan`).
+    parameters : mapping of str to float
+        Values of the plan's parameters.
+    sample : mapping of str to float
+        Values of the plan's known signals at the operating point.
+    state : sequence of float, optional
+        The states there; default the plan's initial values.
+
+    Raises
+    ------
+    SolverError
+        For a missing parameter or signal, or a non-finite linearisation.
+    """
+    missing = [p for p in plan.parameters if p not in parameters] + [
+        i for i in plan.inputs if i not in sample
+    ]
+    if missing:
+        raise SolverError(f"generator {plan.name}: no value for {missing}")
+    ev = _PlanEvaluator(plan)
+    base = {
+        **{p: float(parameters[p]) for p in plan.parameters},
+        **{i: float(sample[i]) for i in plan.inputs},
+    }
+    x0 = np.array(state if state is not None else [plan.initial[s] for s in plan.states], dtype=float)
+    n = len(x0)
+    A = np.zeros((n, n))
+    H = np.zeros(n)
+    for j in range(n):
+        d = rel_step * max(1.0, abs(x0[j]))
+        xp, xm = x0.copy(), x0.copy()
+        xp[j] += d
+        xm[j] -= d
+        fp, rp = ev(base, xp)
+        fm, rm = ev(base, xm)
+        A[:, j] = (fp - fm) / (2 * d)
+        H[j] = (rp - rm) / (2 * d)
+    g = plan.generator
+    can_fail = {e.name for e in model.equations if e.faults}
+    faults = tuple(e for e in g.mso if e in can_fail)
+    matching = dict(g.matching or {})
+    _, at = ev(base, x0)
+    E = np.zeros((n, len(faults)))
+    F = np.zeros(len(faults))
+    for k, e in enumerate(faults):
+        var = INNOVATION if e == g.residual else matching[e]
+        d = rel_step * max(1.0, abs(base.get(var, at if var == INNOVATION else 1.0)))
+        fp, rp = ev(base, x0, (var, d))
+        fm, rm = ev(base, x0, (var, -d))
+        E[:, k] = (fp - fm) / (2 * d)
+        F[k] = (rp - rm) / (2 * d)
+    if not all(np.all(np.isfinite(a)) for a in (A, H, E, F)):
+        raise SolverError(f"generator {plan.name}: the linearisation is not finite at this operating point")
+    return LinearGenerator(plan.name, tuple(plan.states), A, H, E, F, faults)
+
+
+# ---------------------------------------------------------------------------- design
+def kalman_gain(A: np.ndarray, H: np.ndarray, Q: np.ndarray, R: float) -> np.ndarray:
+    """Steady-state Kalman gain of ``x' = A x + w``, ``r = H x + v`` (``E[w w'] = Q``,
+    ``E[v v] = R``, spectral densities): ``K = P H' / R`` with ``A P + P A' - P H' H P / R + Q = 0``.
+
+    Raises
+    ------
+    SolverError
+        When ``(A, H)`` is not detectable (a mode with Re >= 0 that the residual does not see)
+        or the Riccati equation has no stabilising solution.
+    """
+    from scipy.linalg import solve_continuous_are
+
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    Hm = np.asarray(H, dtype=float).reshape(1, -1)
+    n = A.shape[0]
+    for lam in np.linalg.eigvals(A):
+        if lam.real >= -1e-9 and np.linalg.matrix_rank(np.vstack([lam * np.eye(n) - A, Hm]), tol=1e-9) < n:
+            raise SolverError(f"mode {lam:.4g} is not seen by the residual: (A, H) is not detectable")
+    try:
+        P = solve_continuous_are(A.T, Hm.T, np.asarray(Q, dtype=float), np.array([[float(R)]]))
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise SolverError(f"no stabilising Riccati solution ({exc})") from None
+    return (P @ Hm.T).ravel() / float(R)
+
+
+def _integral_expm(M: np.ndarray, t: float) -> np.ndarray:
+    """``int_0^t expm(M s) ds`` (Van Loan's block exponential; M may be singular)."""
+    from scipy.linalg import expm
+
+    n = M.shape[0]
+    big = np.zeros((2 * n, 2 * n))
+    big[:n, :n] = M
+    big[:n, n:] = np.eye(n)
+    return expm(big * t)[:n, n:]
+
+
+def step_response(lin: LinearGenerator, K: np.ndarray | None, t: float) -> np.ndarray:
+    """The residual at time ``t`` after a unit step of each fault at 0 (zero initial error),
+    open loop (``K`` None) or with the observer gain ``K``: one value per fault."""
+    if K is None:
+        M, B = lin.A, lin.E
+    else:
+        k = np.asarray(K, dtype=float).reshape(-1, 1)
+        M = lin.A - k @ lin.H.reshape(1, -1)
+        B = lin.E - k @ lin.F.reshape(1, -1)
+    return lin.F + lin.H @ _integral_expm(M, t) @ B
+
+
+def fault_retention(
+    lin: LinearGenerator, K: np.ndarray, times: Sequence[float] = (1.0, 5.0)
+) -> dict[str, tuple[float, ...]]:
+    """Per fault, the fraction of its open-loop step response the observer keeps at ``times``.
+
+    A fault whose open-loop response is zero at a time (it does not reach the residual
+    there) gets NaN at that time.
+    """
+    out: dict[str, list[float]] = {f: [] for f in lin.faults}
+    for t in times:
+        ol = step_response(lin, None, t)
+        ob = step_response(lin, K, t)
+        scale = max(1e-300, float(np.max(np.abs(ol))) if ol.size else 0.0)
+        for f, a, b in zip(lin.faults, ol, ob, strict=True):
+            out[f].append(float(b / a) if abs(a) > 1e-9 * scale else math.nan)
+    return {f: tuple(v) for f, v in out.items()}
+
+
+def drift_gain(lin: LinearGenerator, K: np.ndarray | None, t: float = 60.0) -> float:
+    """The largest residual, after ``t`` s, that a unit constant error in one state equation
+    gives (a model error or an integrated sensor bias): the bound on the fault-free drift per
+    unit of such an error. Open loop it grows with ``t`` where the generator integrates."""
+    n = len(lin.states)
+    if K is None:
+        M = lin.A
+    else:
+        M = lin.A - np.asarray(K, dtype=float).reshape(-1, 1) @ lin.H.reshape(1, -1)
+    return float(np.max(np.abs(lin.H @ _integral_expm(M, t) @ np.eye(n))))
+
+
+@dataclass(frozen=True)
+class ObserverDesign:
+    """The observer (or the reason for open loop) of one residual.
+
+    Attributes
+    ----------
+    name : str
+    states : tuple of str
+    gain : tuple of float
+        K, one per state; all zero when the residual stays open loop.
+    use : bool
+        True when the observer is used.
+    reason : str
+        Why (a drift that the observer bounds, or why it stays open loop).
+    q : float
+        Process-noise weight of the Kalman design (0 for open loop).
+    open_poles, closed_poles : tuple of complex
+    retention : mapping of str to (float, float)
+        Per fault, the fraction of the open-loop step response kept at ``times``.
+    times : tuple of float
+    drift_open, drift_closed : float
+        :func:`drift_gain` after 60 s, open loop and with the gain.
+    """
+
+    name: str
+    states: tuple[str, ...]
+    gain: tuple[float, ...]
+    use: bool
+    reason: str
+    q: float = 0.0
+    open_poles: tuple[complex, ...] = ()
+    closed_poles: tuple[complex, ...] = ()
+    retention: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
+    times: tuple[float, ...] = (1.0, 5.0)
+    drift_open: float = math.nan
+    drift_closed: float = math.nan
+
+    def gains(self) -> dict[str, float]:
+        """The kernel parameters (:func:`gain_name`) of this design."""
+        return {gain_name(self.name, s): float(k) for s, k in zip(self.states, self.gain, strict=True)}
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready summary."""
+        return {
+            "name": self.name,
+            "use": self.use,
+            "reason": self.reason,
+            "gain": dict(zip(self.states, self.gain, strict=True)),
+            "q": self.q,
+            "open_poles": [[p.real, p.imag] for p in self.open_poles],
+            "closed_poles": [[p.real, p.imag] for p in self.closed_poles],
+            "retention": {f: list(v) for f, v in self.retention.items()},
+            "times": list(self.times),
+            "drift_open": self.drift_open,
+            "drift_closed": self.drift_closed,
+        }
+
+
+def design_observer(
+    lin: LinearGenerator,
+    *,
+    noise: float,
+    keep: float = 0.5,
+    at: float = 5.0,
+    scale: Sequence[float] | None = None,
+    times: Sequence[float] = (1.0, 5.0),
+) -> ObserverDesign:
+    """The strongest Kalman injection that keeps ``keep`` of every fault's response at ``at`` s.
+
+    Parameters
+    ----------
+    lin : LinearGenerator
+    noise : float
+        Spectral density R of the residual's noise (variance times sample period).
+    keep : float
+        Least fraction of every fault's open-loop step response kept ``at`` s after its onset.
+    at : float
+    scale : sequence of float, optional
+        Per-state scale of the process noise, ``Q = q diag(scale^2)``; default 1.
+    times : sequence of float
+        Where :attr:`ObserverDesign.retention` is reported.
+
+    Returns
+    -------
+    ObserverDesign
+        ``use`` is False when every open-loop mode is asymptotically stable (the generator
+        forgets its initial state and does not drift), when the residual does not see an
+        unstable or marginal mode, or when no injection keeps ``keep``.
+    """
+    n = len(lin.states)
+    zero = tuple(0.0 for _ in range(n))
+    poles = tuple(complex(p) for p in lin.poles)
+    d_open = drift_gain(lin, None)
+    base = dict(name=lin.name, states=lin.states, open_poles=poles, times=tuple(times), drift_open=d_open)
+    if noise <= 0 or not math.isfinite(noise):
+        raise SolverError(f"generator {lin.name}: the residual's noise density must be positive, got {noise}")
+    slow = [p for p in poles if p.real > -1e-6]
+    if not slow:
+        return ObserverDesign(gain=zero, use=False, reason="open loop is stable: it does not drift", **base)  # type: ignore[arg-type]
+    s2 = np.diag(np.asarray(scale if scale is not None else np.ones(n), dtype=float) ** 2)
+
+    def attempt(q: float) -> tuple[np.ndarray, float] | None:
+        try:
+            K = kalman_gain(lin.A, lin.H, q * s2, noise)
+        except SolverError:
+            return None
+        ret = fault_retention(lin, K, (at,))
+        vals = [v[0] for v in ret.values() if math.isfinite(v[0])]
+        return K, (min(vals) if vals else 1.0)
+
+    try:
+        kalman_gain(lin.A, lin.H, 1e-12 * s2, noise)
+    except SolverError as exc:
+        return ObserverDesign(gain=zero, use=False, reason=f"open loop: {exc}", **base)  # type: ignore[arg-type]
+    lo, hi = -14.0, 8.0  # log10 q
+    best = attempt(10.0**lo)
+    if best is None or best[1] < keep:
+        return ObserverDesign(
+            gain=zero,
+            use=False,
+            reason=f"open loop: even the weakest injection keeps less than {keep:g} at {at:g} s",
+            **base,  # type: ignore[arg-type]
+        )
+    top = attempt(10.0**hi)
+    if top is not None and top[1] >= keep:
+        lo, best = hi, top
+    else:
+        for _ in range(40):
+            mid = 0.5 * (lo + hi)
+            got = attempt(10.0**mid)
+            if got is not None and got[1] >= keep:
+                lo, best = mid, got
+            else:
+                hi = mid
+            if hi - lo < 1e-6:
+                break
+    K = best[0]
+    closed = lin.A - K.reshape(-1, 1) @ lin.H.reshape(1, -1)
+    return ObserverDesign(
+        gain=tuple(float(k) for k in K),
+        use=True,
+        reason=f"open loop drifts (pole {max(slow, key=lambda p: p.real):.3g}); observer keeps >= {keep:g} at {at:g} s",
+        q=10.0**lo,
+        closed_poles=tuple(complex(p) for p in np.linalg.eigvals(closed)),
+        retention=fault_retention(lin, K, times),
+        drift_closed=drift_gain(lin, K),
+        **base,  # type: ignore[arg-type]
+    )
