@@ -150,7 +150,10 @@ class _PlanEvaluator:
         self.res = sp.lambdify([sp.Symbol(a, real=True) for a in syms], plan.residual, modules="math")
 
     def __call__(
-        self, base: Mapping[str, float], x: Sequence[float] | np.ndarray, bump: tuple[str, float] | None = None
+        self,
+        base: Mapping[str, float],
+        x: Sequence[float] | np.ndarray,
+        bump: tuple[str, float] | None = None,
     ) -> tuple[np.ndarray, float]:
         env = dict(base)
         env.update(zip(self.plan.states, (float(v) for v in x), strict=True))
