@@ -534,6 +534,48 @@ class ResidualBank:
             and all(same_bits(arrays[n][:k], v) for n, v in cp.inputs.items())
         )
 
+    def states(
+        self, time: np.ndarray, signals: Mapping[str, np.ndarray], *, only: Collection[str] | None = None
+    ) -> dict[str, dict[str, np.ndarray]]:
+        """The integrated states of the dynamic generators over a log: residual id -> state ->
+        samples, as the bank's own run integrates them (observers included).
+
+        One probe program (:func:`fdi.numeric.observer.state_probes`) is compiled and cached
+        like the bank's kernel; without a C compiler the reference backend runs it.
+        """
+        from .observer import state_probes
+
+        t, arrays = self._check(time, signals)
+        wanted = [n for n in self.names if only is None or n in set(only)]
+        plans = [p for p in self.plans if p.name in wanted and p.states]
+        if not plans:
+            return {}
+        probes = [q for p in plans for q in state_probes(p)]
+        init = self._initial
+        x0 = {
+            f"{q.name}.{s}": init.get(f"{p.name}.{s}", init.get(s, p.initial[s]))
+            for p in plans
+            for q in state_probes(p)
+            for s in p.states
+        }
+        program = build_program(probes, initial=x0)
+        values = {**self.parameters, **self.gains}
+        res = None
+        if self._c is not None:
+            from . import cback
+
+            key = self._cache_key(cback.code_version() + "|states|" + ",".join(p.name for p in plans))
+            kern = cback.kernel(key, lambda: program, values, self.integrator)
+            if kern is not None:
+                res, _, _ = kern.run(t, {k: arrays[k] for k in kern.inputs})
+        if res is None:
+            res, _ = PythonBank(program, values, self.integrator).run(t, arrays)
+        out: dict[str, dict[str, np.ndarray]] = {p.name: {} for p in plans}
+        for i, q in enumerate(probes):
+            gen, state = q.name.rsplit(".", 1)
+            out[gen][state] = res[i]
+        return out
+
     def stream(self, *, backend: Backend | None = None) -> Any:
         """A streaming evaluator: ``s.step(t, sample) -> (residuals, flags)`` arrays in bank order."""
         use = backend or self.backend

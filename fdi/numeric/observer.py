@@ -37,7 +37,7 @@ import sympy as sp
 from ..errors import SolverError
 from ..model.structural import StructuralModel
 from .ir import Assign, GeneratorPlan, Step, step_inputs, step_outputs
-from .pyback import _compile, _CompiledStep, _solve
+from .pyback import _MATH, _compile, _CompiledStep, _solve
 
 GAIN_PREFIX = "K__"
 """Reserved prefix of the gain parameters of observer generators."""
@@ -102,6 +102,14 @@ def observer_plan(plan: GeneratorPlan) -> GeneratorPlan:
     )
 
 
+def state_probes(plan: GeneratorPlan) -> list[GeneratorPlan]:
+    """One plan per state of ``plan`` whose "residual" is that state: a bank of them returns
+    the generator's integrated state trajectories (the same integration, the same numbers)."""
+    return [
+        replace(plan, name=f"{plan.name}.{s}", post=(), residual=sp.Symbol(s, real=True)) for s in plan.states
+    ]
+
+
 # ---------------------------------------------------------------------------- linearisation
 @dataclass(frozen=True)
 class LinearGenerator:
@@ -137,17 +145,34 @@ class LinearGenerator:
         return np.linalg.eigvals(self.A)
 
 
+_SCALAR: dict[Step, _CompiledStep] = {}
+"""Scalar-compiled steps by content: the generators of a bank share most of their steps."""
+
+
+def _scalar_step(step: Step, guesses: Mapping[str, float]) -> _CompiledStep:
+    hit = _SCALAR.get(step)
+    if hit is None:
+        if isinstance(step, Assign):
+            args = sorted({str(a) for a in step.expr.free_symbols})
+            fn = sp.lambdify([sp.Symbol(a, real=True) for a in args], step.expr, modules=_MATH, cse=True)
+            hit = _CompiledStep(step, args, scal=fn, outputs=(step.var,))
+        else:
+            hit = _compile(step, guesses)
+        if len(_SCALAR) > 50_000:
+            _SCALAR.clear()
+        _SCALAR[step] = hit
+    return hit
+
+
 class _PlanEvaluator:
     """Scalar evaluation of one plan at one sample, with an optional bump on one variable."""
 
     def __init__(self, plan: GeneratorPlan) -> None:
         self.plan = plan
-        self.steps: list[_CompiledStep] = [
-            _compile(s, plan.guesses) for s in (*plan.free, *plan.rhs, *plan.post)
-        ]
+        self.steps = [_scalar_step(s, plan.guesses) for s in (*plan.free, *plan.rhs, *plan.post)]
         syms = sorted({str(s) for s in plan.residual.free_symbols})
         self.res_args = syms
-        self.res = sp.lambdify([sp.Symbol(a, real=True) for a in syms], plan.residual, modules="math")
+        self.res = sp.lambdify([sp.Symbol(a, real=True) for a in syms], plan.residual, modules=_MATH)
 
     def __call__(
         self,
@@ -157,20 +182,79 @@ class _PlanEvaluator:
     ) -> tuple[np.ndarray, float]:
         env = dict(base)
         env.update(zip(self.plan.states, (float(v) for v in x), strict=True))
-        if bump is not None and bump[0] in env:
-            env[bump[0]] += bump[1]
+        name, delta = bump if bump is not None else ("", 0.0)
+        if name in env:
+            env[name] += delta
         for cs in self.steps:
-            c = cs.fresh()
-            if c.scal is not None:
-                env[c.outputs[0]] = float(c.scal(*[env[a] for a in c.args]))
+            if cs.scal is not None:
+                env[cs.outputs[0]] = float(cs.scal(*[env[a] for a in cs.args]))
             else:
-                _solve(c, env)
-            if bump is not None and bump[0] in c.outputs:
-                env[bump[0]] += bump[1]
+                _solve(cs.fresh(), env)  # every evaluation starts from the same guess
+            if name in cs.outputs:
+                env[name] += delta
         r = float(self.res(*[env[a] for a in self.res_args]))
-        if bump is not None and bump[0] == INNOVATION:
-            r += bump[1]
+        if name == INNOVATION:
+            r += delta
         return np.array([env[d] for d in self.plan.derivatives], dtype=float), r
+
+
+class Linearizer:
+    """Linearise one open-loop plan at many operating points (its steps compiled once)."""
+
+    def __init__(self, model: StructuralModel, plan: GeneratorPlan, *, rel_step: float = 1e-6) -> None:
+        self.plan = plan
+        self.rel_step = rel_step
+        self._eval = _PlanEvaluator(plan)
+        can_fail = {e.name for e in model.equations if e.faults}
+        self.faults = tuple(e for e in plan.generator.mso if e in can_fail)
+
+    def __call__(
+        self,
+        parameters: Mapping[str, float],
+        sample: Mapping[str, float],
+        state: Sequence[float] | None = None,
+    ) -> LinearGenerator:
+        """The linearisation at one sample (see :func:`linearize`)."""
+        plan, ev, rel = self.plan, self._eval, self.rel_step
+        missing = [p for p in plan.parameters if p not in parameters] + [
+            i for i in plan.inputs if i not in sample
+        ]
+        if missing:
+            raise SolverError(f"generator {plan.name}: no value for {missing}")
+        base = {
+            **{p: float(parameters[p]) for p in plan.parameters},
+            **{i: float(sample[i]) for i in plan.inputs},
+        }
+        x0 = np.array(state if state is not None else [plan.initial[s] for s in plan.states], dtype=float)
+        n = len(x0)
+        A = np.zeros((n, n))
+        H = np.zeros(n)
+        for j in range(n):
+            d = rel * max(1.0, abs(x0[j]))
+            xp, xm = x0.copy(), x0.copy()
+            xp[j] += d
+            xm[j] -= d
+            fp, rp = ev(base, xp)
+            fm, rm = ev(base, xm)
+            A[:, j] = (fp - fm) / (2 * d)
+            H[j] = (rp - rm) / (2 * d)
+        g = plan.generator
+        matching = dict(g.matching or {})
+        _, r0 = ev(base, x0)
+        E = np.zeros((n, len(self.faults)))
+        F = np.zeros(len(self.faults))
+        for k, e in enumerate(self.faults):
+            var = INNOVATION if e == g.residual else matching[e]
+            d = rel * max(1.0, abs(base.get(var, r0 if var == INNOVATION else 1.0)))
+            fp, rp = ev(base, x0, (var, d))
+            fm, rm = ev(base, x0, (var, -d))
+            E[:, k] = (fp - fm) / (2 * d)
+            F[k] = (rp - rm) / (2 * d)
+        if not all(np.all(np.isfinite(a)) for a in (A, H, E, F)):
+            raise SolverError(
+                f"generator {plan.name}: the linearisation is not finite at this operating point"
+            )
+        return LinearGenerator(plan.name, tuple(plan.states), A, H, E, F, self.faults)
 
 
 def linearize(
@@ -202,50 +286,11 @@ def linearize(
     SolverError
         For a missing parameter or signal, or a non-finite linearisation.
     """
-    missing = [p for p in plan.parameters if p not in parameters] + [
-        i for i in plan.inputs if i not in sample
-    ]
-    if missing:
-        raise SolverError(f"generator {plan.name}: no value for {missing}")
-    ev = _PlanEvaluator(plan)
-    base = {
-        **{p: float(parameters[p]) for p in plan.parameters},
-        **{i: float(sample[i]) for i in plan.inputs},
-    }
-    x0 = np.array(state if state is not None else [plan.initial[s] for s in plan.states], dtype=float)
-    n = len(x0)
-    A = np.zeros((n, n))
-    H = np.zeros(n)
-    for j in range(n):
-        d = rel_step * max(1.0, abs(x0[j]))
-        xp, xm = x0.copy(), x0.copy()
-        xp[j] += d
-        xm[j] -= d
-        fp, rp = ev(base, xp)
-        fm, rm = ev(base, xm)
-        A[:, j] = (fp - fm) / (2 * d)
-        H[j] = (rp - rm) / (2 * d)
-    g = plan.generator
-    can_fail = {e.name for e in model.equations if e.faults}
-    faults = tuple(e for e in g.mso if e in can_fail)
-    matching = dict(g.matching or {})
-    _, at = ev(base, x0)
-    E = np.zeros((n, len(faults)))
-    F = np.zeros(len(faults))
-    for k, e in enumerate(faults):
-        var = INNOVATION if e == g.residual else matching[e]
-        d = rel_step * max(1.0, abs(base.get(var, at if var == INNOVATION else 1.0)))
-        fp, rp = ev(base, x0, (var, d))
-        fm, rm = ev(base, x0, (var, -d))
-        E[:, k] = (fp - fm) / (2 * d)
-        F[k] = (rp - rm) / (2 * d)
-    if not all(np.all(np.isfinite(a)) for a in (A, H, E, F)):
-        raise SolverError(f"generator {plan.name}: the linearisation is not finite at this operating point")
-    return LinearGenerator(plan.name, tuple(plan.states), A, H, E, F, faults)
+    return Linearizer(model, plan, rel_step=rel_step)(parameters, sample, state)
 
 
 # ---------------------------------------------------------------------------- design
-def kalman_gain(A: np.ndarray, H: np.ndarray, Q: np.ndarray, R: float) -> np.ndarray:
+def kalman_gain(A: np.ndarray, H: np.ndarray, Q: np.ndarray, R: float, *, check: bool = True) -> np.ndarray:
     """Steady-state Kalman gain of ``x' = A x + w``, ``r = H x + v`` (``E[w w'] = Q``,
     ``E[v v] = R``, spectral densities): ``K = P H' / R`` with ``A P + P A' - P H' H P / R + Q = 0``.
 
@@ -260,7 +305,7 @@ def kalman_gain(A: np.ndarray, H: np.ndarray, Q: np.ndarray, R: float) -> np.nda
     A = np.atleast_2d(np.asarray(A, dtype=float))
     Hm = np.asarray(H, dtype=float).reshape(1, -1)
     n = A.shape[0]
-    for lam in np.linalg.eigvals(A):
+    for lam in np.linalg.eigvals(A) if check else ():
         if lam.real >= -1e-9 and np.linalg.matrix_rank(np.vstack([lam * np.eye(n) - A, Hm]), tol=1e-9) < n:
             raise SolverError(f"mode {lam:.4g} is not seen by the residual: (A, H) is not detectable")
     try:
@@ -389,6 +434,7 @@ def design_observer(
     at: float = 5.0,
     scale: Sequence[float] | None = None,
     times: Sequence[float] = (1.0, 5.0),
+    slow: float | None = None,
 ) -> ObserverDesign:
     """The strongest Kalman injection that keeps ``keep`` of every fault's response at ``at`` s.
 
@@ -404,6 +450,9 @@ def design_observer(
         Per-state scale of the process noise, ``Q = q diag(scale^2)``; default 1.
     times : sequence of float
         Where :attr:`ObserverDesign.retention` is reported.
+    slow : float, optional
+        A mode with real part above ``-slow`` [1/s] drifts (its time constant is longer than
+        ``1 / slow``); default ``1 / (4 at)``, a time constant four times the detection horizon.
 
     Returns
     -------
@@ -416,17 +465,25 @@ def design_observer(
     zero = tuple(0.0 for _ in range(n))
     poles = tuple(complex(p) for p in lin.poles)
     d_open = drift_gain(lin, None)
-    base = dict(name=lin.name, states=lin.states, open_poles=poles, times=tuple(times), drift_open=d_open)
+    base: dict[str, Any] = dict(
+        name=lin.name, states=lin.states, open_poles=poles, times=tuple(times), drift_open=d_open
+    )
     if noise <= 0 or not math.isfinite(noise):
         raise SolverError(f"generator {lin.name}: the residual's noise density must be positive, got {noise}")
-    slow = [p for p in poles if p.real > -1e-6]
-    if not slow:
-        return ObserverDesign(gain=zero, use=False, reason="open loop is stable: it does not drift", **base)  # type: ignore[arg-type]
+    rate = 1.0 / (4.0 * at) if slow is None else float(slow)
+    drifting = [p for p in poles if p.real > -rate]
+    if not drifting:
+        return ObserverDesign(
+            gain=zero,
+            use=False,
+            reason=f"open loop is stable (every time constant below {1 / rate:.3g} s)",
+            **base,
+        )
     s2 = np.diag(np.asarray(scale if scale is not None else np.ones(n), dtype=float) ** 2)
 
     def attempt(q: float) -> tuple[np.ndarray, float] | None:
         try:
-            K = kalman_gain(lin.A, lin.H, q * s2, noise)
+            K = kalman_gain(lin.A, lin.H, q * s2, noise, check=False)
         except SolverError:
             return None
         ret = fault_retention(lin, K, (at,))
@@ -436,7 +493,7 @@ def design_observer(
     try:
         kalman_gain(lin.A, lin.H, 1e-12 * s2, noise)
     except SolverError as exc:
-        return ObserverDesign(gain=zero, use=False, reason=f"open loop: {exc}", **base)  # type: ignore[arg-type]
+        return ObserverDesign(gain=zero, use=False, reason=f"open loop: {exc}", **base)
     lo, hi = -14.0, 8.0  # log10 q
     best = attempt(10.0**lo)
     if best is None or best[1] < keep:
@@ -444,7 +501,7 @@ def design_observer(
             gain=zero,
             use=False,
             reason=f"open loop: even the weakest injection keeps less than {keep:g} at {at:g} s",
-            **base,  # type: ignore[arg-type]
+            **base,
         )
     top = attempt(10.0**hi)
     if top is not None and top[1] >= keep:
@@ -457,17 +514,17 @@ def design_observer(
                 lo, best = mid, got
             else:
                 hi = mid
-            if hi - lo < 1e-6:
+            if hi - lo < 1e-3:
                 break
     K = best[0]
     closed = lin.A - K.reshape(-1, 1) @ lin.H.reshape(1, -1)
     return ObserverDesign(
         gain=tuple(float(k) for k in K),
         use=True,
-        reason=f"open loop drifts (pole {max(slow, key=lambda p: p.real):.3g}); observer keeps >= {keep:g} at {at:g} s",
+        reason=f"open loop drifts (pole {max(drifting, key=lambda p: p.real):.3g}); observer keeps >= {keep:g} at {at:g} s",
         q=10.0**lo,
         closed_poles=tuple(complex(p) for p in np.linalg.eigvals(closed)),
         retention=fault_retention(lin, K, times),
         drift_closed=drift_gain(lin, K),
-        **base,  # type: ignore[arg-type]
+        **base,
     )

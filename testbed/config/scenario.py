@@ -196,6 +196,25 @@ class Identify:
 
 
 @dataclass(frozen=True)
+class Observer:
+    """Observer-based residual generators (:mod:`fdi.numeric.observer`): every dynamic
+    generator whose open loop drifts integrates ``x' = f - K r``, with K the strongest
+    steady-state Kalman gain that keeps ``keep`` of every fault's open-loop step response
+    ``at`` seconds after its onset. K is designed on the first fault-free flight the unit is
+    calibrated on (after identification), linearised at ``points`` samples of it."""
+
+    __pydantic_config__ = CONFIG
+    keep: Annotated[
+        float, Spec(gt=0, lt=1, doc="least share of a fault's open-loop response kept at `at` s")
+    ] = 0.5
+    at: Annotated[float, Spec(gt=0, le=600, doc="time after a fault's onset where `keep` holds [s]")] = 5.0
+    points: Annotated[int, Spec(ge=1, le=50, doc="operating points of the design flight")] = 5
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+@dataclass(frozen=True)
 class ThresholdPolicy:
     """How thresholds are calibrated and alarms filtered.
 
@@ -340,6 +359,9 @@ class FdiConfig:
     identify
         Identify the unit's parameters on part of its calibration flights (None: the
         paper's setting, the perturbed nominal parameters as they are).
+    observer
+        Observer-based residual generators, their gains designed at calibration (None: every
+        generator integrates open loop, as the paper's).
     binding
         Overrides of the model's binding file: known variable -> log channel (a mapping
         in the file).
@@ -357,6 +379,7 @@ class FdiConfig:
     integrator: Integrator = "rk4"
     binding: Annotated[tuple[tuple[str, str], ...], shorthand(_binding_pairs, dict[str, str])] = ()
     identify: Identify | None = None
+    observer: Observer | None = None
 
     def __post_init__(self) -> None:
         check_fields(self)

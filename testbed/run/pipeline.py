@@ -16,6 +16,7 @@ errors, the run's flight and one seed per calibration flight.
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import replace
@@ -24,7 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from fdi.model import StructuralModel
-from testbed.config import Scenario, ThresholdPolicy
+from testbed.config import Observer, Scenario, ThresholdPolicy
 from testbed.config.binding import binding_digest
 from testbed.errors import SimulationError
 from testbed.signals.flight import Flight
@@ -39,6 +40,7 @@ from .calibrate.calibration import (
     record_flight,
 )
 from .calibrate.identification import IdentifySpec, identify_unit, scenario_spec
+from .calibrate.observers import design_observers
 from .calibrate.sensitivity import direction_consistent, emulate, first_responders, one_way
 from .detect.bands import RunDetection, conditioned, detect
 from .detect.sequential import detect_sequential, flight_frames
@@ -70,6 +72,7 @@ def calibrate_unit(
     only: Sequence[str] | None = None,
     min_flights: int = 1,
     count: int | None = None,
+    observer: Observer | None = None,
     progress: Progress | None = None,
 ) -> tuple[Calibration, FdiUnit]:
     """Calibrate ``unit`` on fault-free flights: the one orchestrator of single runs and
@@ -77,6 +80,8 @@ def calibrate_unit(
 
     1. with ``identify``, the unit's parameters are identified on the ``fit`` flights
        (:func:`~testbed.run.calibrate.identification.identify_unit`);
+    1b. with ``observer``, the observer gains are designed on the first fit flight, else the
+       first of ``flights`` (:func:`~testbed.run.calibrate.observers.design_observers`);
     2. each of ``flights`` (any producer; iterated once, so they may be flown on demand) is
        recorded and the thresholds set (:func:`~testbed.run.calibrate.calibration.calibrate_from`;
        ``only`` and ``min_flights`` as there);
@@ -106,9 +111,30 @@ def calibrate_unit(
             for remark in ident.notes:
                 progress(f"identification: warning: {remark}")
     t0 = time.perf_counter()
+    observers = None
+    if observer is not None:
+        flights = iter(flights)
+        head = next((f for f in fit if f.failure is None), None)
+        ahead: list[Flight] = []
+        if head is None:
+            for f in flights:
+                ahead.append(f)
+                if f.failure is None:
+                    head = f
+                    break
+        if head is not None:
+            observers = design_observers(unit, head, observer)
+            unit = unit.with_observers(observers.gains)
+            if progress:
+                progress(
+                    f"observers: {len(observers.used)} of {len(observers.residuals)} dynamic generators "
+                    f"closed by output injection (designed on {head.name or head.seed}) in "
+                    f"{time.perf_counter() - t0:.2f} s"
+                )
+        flights = itertools.chain(ahead, flights)
     records: list[CalibrationFlight] = []
     first: Flight | None = None
-    t1 = t0
+    t1 = time.perf_counter()
     for i, flight in enumerate(flights):
         seed = flight.seed if flight.seed is not None else i
         if flight.failure is not None:
@@ -131,7 +157,7 @@ def calibrate_unit(
             progress(f"calibration: warning: {w}")
     sens = emulate(unit, first, cal, policy, progress=progress)
     params = dict(unit.parameters) if ident is not None else {}
-    cal = replace(cal, sensitivity=sens, parameters=params, identification=ident)
+    cal = replace(cal, sensitivity=sens, parameters=params, identification=ident, observers=observers)
     if estimation is not None:
         est = estimation(unit, first, cal)
         if progress:
@@ -256,6 +282,7 @@ def calibration_for(
             fit=fit,
             estimation=estimation,
             count=len(rest),
+            observer=scenario.fdi.observer,
             progress=with_eta(progress, len(rest)),
         )
         return cal
@@ -264,8 +291,10 @@ def calibration_for(
 
 
 def unit_of(fdi: FdiUnit, cal: Calibration) -> FdiUnit:
-    """The FDI unit a calibration belongs to: with its identified parameters, when it has any."""
-    return fdi.with_parameters(cal.parameters)
+    """The FDI unit a calibration belongs to: with its identified parameters and its observer
+    gains, when it has any."""
+    unit = fdi.with_parameters(cal.parameters)
+    return unit.with_observers(cal.observers.gains) if cal.observers is not None else unit
 
 
 # --------------------------------------------------------------------------- scoring

@@ -151,6 +151,28 @@ class FdiUnit:
         params.update({k: float(v) for k, v in values.items()})
         return replace(self, bank=self.bank.with_parameters(params), parameters=params)
 
+    def with_observers(self, gains: Mapping[str, Sequence[float]]) -> FdiUnit:
+        """The same unit with designed observer gains (residual -> K, one per state; a
+        residual left out keeps K = 0, its open loop). The kernel is not rebuilt.
+
+        Raises
+        ------
+        SolverError
+            When the unit's bank has no observers, or for a residual without one.
+        """
+        if not gains:
+            return self
+        from fdi.errors import SolverError
+
+        if not self.bank.observers:
+            raise SolverError("this FDI unit's bank was built without observers (scenario fdi.observer)")
+        states = dict(zip(self.names, (g.dynamic for g in self.generators), strict=True))
+        full = {n: list(gains.get(n, [0.0] * len(states[n]))) for n in self.bank.observers}
+        unknown = sorted(set(gains) - set(full))
+        if unknown:
+            raise SolverError(f"no observer on residual '{unknown[0]}'")
+        return replace(self, bank=self.bank.with_gains(full))
+
     def drawn(self, margin: float, seed: int) -> FdiUnit:
         """The unit whose parameters are the nominal ones scaled by factors drawn from
         U[1 - margin, 1 + margin] with ``seed`` (the groups the binding names as exact stay)."""
@@ -284,9 +306,13 @@ def build_unit(
     overrides: Sequence[tuple[str, str]] = (),
     integrator: Integrator | None = None,
     loaded: StructuralModel | None = None,
+    observers: bool = False,
 ) -> FdiUnit:
     """Load the model, check its binding, resolve the bank and build it with the nominal
     parameters: the one builder of an FDI unit (module docstring).
+
+    ``observers`` builds every dynamic generator in observer form with zero gains (the open
+    loop's numbers until :meth:`FdiUnit.with_observers` sets designed gains).
 
     ``aircraft`` asks for a binding to that truth aircraft (a unit that evaluates simulated
     flights, with ``overrides`` of its signal binding); without it a binding of recorded logs
@@ -338,7 +364,12 @@ def build_unit(
     assert m.symbolic is not None
     params = dict(m.symbolic.parameters)
     kw: _BankOptions = {"integrator": integrator} if integrator is not None else {}
-    rb = ResidualBank(m, gens, names=names, parameters=params, **kw)
+    injected = (
+        {n: [0.0] * len(g.dynamic) for n, g in zip(names, gens, strict=True) if g.dynamic}
+        if observers
+        else None
+    )
+    rb = ResidualBank(m, gens, names=names, parameters=params, observers=injected, **kw)
     if checked is not None:
         unbound = [k for k in rb.inputs if k not in checked.mapping]
         if unbound:
@@ -376,6 +407,7 @@ def scenario_unit(scenario: Scenario, *, seed: int, model: StructuralModel | Non
             overrides=scenario.fdi.binding,
             integrator=scenario.fdi.integrator,
             loaded=model,
+            observers=scenario.fdi.observer is not None,
         )
     except ScenarioError as exc:
         msg = str(exc)

@@ -46,6 +46,7 @@ from ..detect.sequential import SequentialCalibration, flight_frames
 from ..flights import SimulatedFlight, fly_flight
 from ..unit import FdiUnit
 from .bands import ResidualCalibration, drift_ratio, thresholds
+from .observers import ObserverCalibration
 
 Progress = Callable[[str], None]
 
@@ -113,6 +114,7 @@ class Calibration:
     estimation: EstimationCalibration | None = None
     flights: tuple[str, ...] = ()  #: the calibration flights' names (recorded logs)
     monitored_s: float = 0.0  #: fault-free seconds calibrated on, after the settling and tare
+    observers: ObserverCalibration | None = None  #: designed observer gains (scenario fdi.observer)
     cached: bool = field(default=False, compare=False)
 
     def table(self) -> dict[str, tuple[float, float, float]]:

@@ -75,16 +75,19 @@ def test_heading_design_is_the_hand_solved_one(heading) -> None:
     q, R = 4e-3, 1e-2
     np.testing.assert_allclose(kalman_gain(lin.A, lin.H, np.array([[q]]), R), [-math.sqrt(q / R)], rtol=1e-9)
     d = design_observer(lin, noise=1e-4, keep=0.5, at=5.0)
-    a = math.log(2.0) / 5.0
     assert d.use
-    np.testing.assert_allclose(d.gain, [-a], rtol=1e-5)
-    np.testing.assert_allclose([p.real for p in d.closed_poles], [-a], rtol=1e-5)
+    # the bisection stops within 0.1 % of the strongest gain, on the side that keeps half
+    np.testing.assert_allclose(d.gain, [-math.log(2.0) / 5.0], rtol=2e-3)
+    a = -d.gain[0]
+    assert a <= math.log(2.0) / 5.0
+    np.testing.assert_allclose([p.real for p in d.closed_poles], [-a], rtol=1e-9)
     for t, kept in zip(d.times, zip(*d.retention.values(), strict=True), strict=True):
         gyro, compass = kept
-        np.testing.assert_allclose(gyro, (1 - math.exp(-a * t)) / (a * t), rtol=1e-4)
-        np.testing.assert_allclose(compass, math.exp(-a * t), rtol=1e-4)
+        np.testing.assert_allclose(gyro, (1 - math.exp(-a * t)) / (a * t), rtol=1e-7)
+        np.testing.assert_allclose(compass, math.exp(-a * t), rtol=1e-7)
+    assert d.retention["e3"][1] >= 0.5
     assert d.drift_open == pytest.approx(60.0)  # a unit rate error, integrated for 60 s
-    assert d.drift_closed == pytest.approx((1 - math.exp(-60 * a)) / a, rel=1e-4)
+    assert d.drift_closed == pytest.approx((1 - math.exp(-60 * a)) / a, rel=1e-7)
 
 
 @pytest.mark.parametrize("backend", ["python", pytest.param("c", marks=needs_cc)])
@@ -286,3 +289,18 @@ def test_exported_c_runs_the_observer(dc_motor, tmp_path) -> None:
     r = raw[:, :8].copy().view("<f8").ravel()
     np.testing.assert_allclose(r, ref, rtol=0, atol=1e-9 * (1 + np.abs(ref).max()))
     assert "K__r_i__I" in (tmp_path / "residual_bank.c").read_text()
+
+
+@pytest.mark.parametrize("backend", ["python", pytest.param("c", marks=needs_cc)])
+def test_bank_states_are_the_integrated_ones(heading, backend) -> None:
+    """psi(t) of the observer driven by a gyro bias b: psi = b (1 - e^{-a t}) / a from psi(0) = 0."""
+    m, g, _plan = heading
+    a, b = 0.2, 0.01
+    t = np.arange(0.0, 10.0, 0.02)
+    sig = {"ypsi": np.zeros_like(t), "yr": np.full_like(t, b)}
+    bank = ResidualBank(
+        m, [g], names=["r_psi"], initial={"r_psi.psi": 0.0}, observers={"r_psi": [-a]}, backend=backend
+    )
+    psi = bank.states(t, sig)["r_psi"]["psi"]
+    np.testing.assert_allclose(psi, b * (1 - np.exp(-a * t)) / a, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(bank.run(t, sig)["r_psi"], -psi, rtol=0, atol=1e-15)

@@ -1,0 +1,203 @@
+"""Observer gains of an FDI unit, designed on one fault-free flight (scenario ``fdi.observer``).
+
+For every dynamic generator of the unit's bank (built in observer form, :func:`build_unit`
+with ``observers=True``):
+
+1. its states are integrated open loop over the flight (:meth:`ResidualBank.states`) and the
+   generator is linearised in the middle of the flight; the residual's white-noise density
+   comes from its sample-to-sample differences; a first gain is designed
+   (:func:`fdi.numeric.observer.design_observer`);
+2. with that gain the states are integrated again (an observer tracks the measurements, so
+   the operating points are the flight's, not a drifted open loop's), the generator is
+   linearised at ``points`` samples and designed at each; the weakest of those gains is kept,
+   and its fault retention is reported as the worst over the points.
+
+A generator whose linearisation is stable, whose drift the residual cannot see, or for which
+no injection keeps the policy's share of a fault stays open loop (K = 0), with the reason.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from fdi.errors import SolverError
+from fdi.numeric.observer import (
+    LinearGenerator,
+    Linearizer,
+    ObserverDesign,
+    design_observer,
+    drift_gain,
+    fault_retention,
+)
+from testbed.config import Observer
+from testbed.signals.flight import Flight
+
+from ..unit import FdiUnit
+
+
+@dataclass(frozen=True)
+class ObserverReport:
+    """One residual's observer, as the calibration stores it.
+
+    Attributes
+    ----------
+    gain : tuple of float
+        K per state (zeros: open loop).
+    reason : str
+    kept_1s, kept_5s : float
+        The least share of a fault's open-loop step response kept 1 s and 5 s after its onset,
+        over the faults and the operating points (NaN for open loop).
+    drift_open, drift_closed : float
+        Residual after 60 s per unit constant error in one state equation, open loop and
+        with the gain (the bound on the fault-free drift).
+    """
+
+    gain: tuple[float, ...]
+    reason: str
+    kept_1s: float = math.nan
+    kept_5s: float = math.nan
+    drift_open: float = math.nan
+    drift_closed: float = math.nan
+
+    @property
+    def used(self) -> bool:
+        return any(k != 0.0 for k in self.gain)
+
+
+@dataclass(frozen=True)
+class ObserverCalibration:
+    """The observers of a unit: residual -> its report (every residual with states)."""
+
+    flight: str = ""
+    residuals: dict[str, ObserverReport] = field(default_factory=dict)
+
+    @property
+    def gains(self) -> dict[str, tuple[float, ...]]:
+        return {n: r.gain for n, r in self.residuals.items()}
+
+    @property
+    def used(self) -> tuple[str, ...]:
+        return tuple(n for n, r in self.residuals.items() if r.used)
+
+
+def _noise(r: np.ndarray, dt: float) -> float:
+    d = np.diff(r[np.isfinite(r)])
+    sd = float(np.std(d)) / math.sqrt(2.0) if len(d) > 2 else 0.0
+    return max(sd, 1e-9) ** 2 * dt
+
+
+def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> ObserverCalibration:
+    """Design the observer gains of ``unit`` on the fault-free ``flight`` (module docstring)."""
+    bank = unit.bank
+    names = [n for n in bank.observers if not unit.evaluable(flight).get(n)]
+    if not names:
+        return ObserverCalibration(flight.name)
+    t = flight.time
+    sig = flight.inputs(tuple(bank.inputs))
+    dt = float(np.median(np.diff(t)))
+    plans = {p.name: p for p in bank.plans if p.name in names}
+    with np.errstate(all="ignore"):
+        open_res = bank.run(t, sig, only=names)
+        open_states = bank.states(t, sig, only=names)
+    n = len(t)
+    mid = n // 2
+    points = np.unique(np.linspace(int(0.2 * n), int(0.95 * n) - 1, policy.points).astype(int))
+    reports: dict[str, ObserverReport] = {}
+
+    lin_of = {name: Linearizer(unit.model, plans[name]) for name in names}
+    values = {**bank.parameters, **bank.gains}
+
+    def at(k: int, states: dict[str, np.ndarray], name: str) -> LinearGenerator:
+        p = plans[name]
+        sample = {i: float(sig[i][k]) for i in p.inputs}
+        return lin_of[name](values, sample, [float(states[s][k]) for s in p.states])
+
+    first: dict[str, ObserverDesign] = {}
+    for name in names:
+        noise = _noise(open_res[name], dt)
+        try:
+            d = design_observer(at(mid, open_states[name], name), noise=noise, keep=policy.keep, at=policy.at)
+        except SolverError as exc:
+            reports[name] = ObserverReport(tuple(0.0 for _ in plans[name].states), f"open loop: {exc}")
+            continue
+        if d.use:
+            first[name] = d
+        else:
+            reports[name] = ObserverReport(d.gain, d.reason, drift_open=d.drift_open)
+    if first:
+        tracked = bank.with_gains(
+            {
+                **{k: [0.0] * len(plans[k].states) for k in bank.observers},
+                **{k: list(d.gain) for k, d in first.items()},
+            }
+        )
+        with np.errstate(all="ignore"):
+            closed_states = tracked.states(t, sig, only=list(first))
+        for name, d0 in first.items():
+            noise = _noise(open_res[name], dt)
+            lins, designs = [], []
+            for k in points:
+                try:
+                    lin = at(int(k), closed_states[name], name)
+                    d = design_observer(lin, noise=noise, keep=policy.keep, at=policy.at)
+                except SolverError:
+                    continue
+                lins.append(lin)
+                if d.use:
+                    designs.append(d)
+            if not designs:
+                designs, lins = [d0], lins or [at(mid, open_states[name], name)]
+            reports[name] = _choose(designs, lins, policy)
+    return ObserverCalibration(flight.name, {n: reports[n] for n in names if n in reports})
+
+
+def _choose(
+    designs: Sequence[ObserverDesign], lins: Sequence[LinearGenerator], policy: Observer
+) -> ObserverReport:
+    """The point design that holds at every operating point: stable there, and keeping the
+    most of every fault at ``policy.at`` s (the weakest gain among those keeping ``keep``)."""
+    scored = []
+    for d in designs:
+        K = np.array(d.gain)
+        stable = all(
+            float(np.max(np.linalg.eigvals(lin.A - K.reshape(-1, 1) @ lin.H.reshape(1, -1)).real)) < 0
+            for lin in lins
+        )
+        if stable:
+            scored.append((d, K, _worst(lins, K)))
+    zero = tuple(0.0 for _ in designs[0].gain)
+    d_open = max(drift_gain(lin, None) for lin in lins)
+    if not scored:
+        return ObserverReport(
+            zero, "open loop: no designed gain is stable at every operating point", drift_open=d_open
+        )
+    good = [x for x in scored if not x[2][1] < policy.keep * (1 - 1e-3)]
+    if good:
+        d, K, kept = min(good, key=lambda x: float(np.linalg.norm(x[1])))
+    else:
+        d, K, kept = max(scored, key=lambda x: -math.inf if math.isnan(x[2][1]) else x[2][1])
+    return ObserverReport(
+        d.gain,
+        d.reason if good else f"{d.reason}, but only {kept[1]:.2f} at some operating point",
+        kept_1s=kept[0],
+        kept_5s=kept[1],
+        drift_open=d_open,
+        drift_closed=max(drift_gain(lin, K) for lin in lins),
+    )
+
+
+def _worst(lins: Sequence[LinearGenerator], K: np.ndarray) -> tuple[float, float]:
+    worst = [math.inf, math.inf]
+    for lin in lins:
+        for vals in fault_retention(lin, K, (1.0, 5.0)).values():
+            for i, v in enumerate(vals):
+                if math.isfinite(v):
+                    worst[i] = min(worst[i], v)
+    return (
+        worst[0] if math.isfinite(worst[0]) else math.nan,
+        worst[1] if math.isfinite(worst[1]) else math.nan,
+    )
