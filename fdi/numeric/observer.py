@@ -29,7 +29,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import sympy as sp
@@ -315,6 +315,52 @@ def kalman_gain(A: np.ndarray, H: np.ndarray, Q: np.ndarray, R: float, *, check:
     return (P @ Hm.T).ravel() / float(R)
 
 
+def gradient_gain(H: np.ndarray, rate: float) -> np.ndarray:
+    """The output injection along the residual's gradient, ``K = rate H' / |H|^2``: the error
+    component the residual sees decays at ``rate`` [1/s], the others are left alone. Where the
+    linearised dynamics conserve the error norm (the skew-symmetric rotation coupling of body
+    velocities, ``A = -A'``), ``d|e|^2/dt = -2 rate (H e)^2 / |H|^2 <= 0`` at every operating
+    point: the injection never destabilises, whatever the flight's rates.
+
+    Raises
+    ------
+    SolverError
+        When the residual does not depend on the states (H = 0).
+    """
+    h = np.asarray(H, dtype=float).ravel()
+    nn = float(h @ h)
+    if nn == 0.0 or not math.isfinite(nn):
+        raise SolverError("the residual does not depend on the states: nothing to inject")
+    return float(rate) * h / nn
+
+
+GROWTH = 1e-3
+"""A closed-loop mode growing slower than this [1/s] (e^0.3 over a five-minute flight) is
+marginal, not unstable: a weakly seen velocity error across the measured direction."""
+
+
+def seen_stable(lin: LinearGenerator, K: np.ndarray, *, growth: float = GROWTH) -> bool:
+    """Does the injection keep the residual from diverging? No closed-loop mode the residual
+    sees (``|H v|`` above 1e-6 of ``|H| |v|``) grows faster than ``growth``, and after 60 s a
+    unit error in a state equation moves the residual no more than it does open loop."""
+    K = np.asarray(K, dtype=float)
+    closed = lin.A - K.reshape(-1, 1) @ lin.H.reshape(1, -1)
+    lam, vecs = np.linalg.eig(closed)
+    h = lin.H.astype(complex)
+    scale = float(np.linalg.norm(lin.H))
+    for i, v in enumerate(lam):
+        if v.real > growth and abs(h @ vecs[:, i]) > 1e-6 * scale * float(np.linalg.norm(vecs[:, i])):
+            return False
+    return drift_gain(lin, K) <= drift_gain(lin, None) * (1 + 1e-9)
+
+
+def observer_gain(lin: LinearGenerator, form: str, q: float, noise: float) -> np.ndarray:
+    """The gain of a design ``form`` ("kalman": process-noise weight ``q``; "gradient": rate ``q``)."""
+    if form == "gradient":
+        return gradient_gain(lin.H, q)
+    return kalman_gain(lin.A, lin.H, q * np.eye(len(lin.states)), noise, check=False)
+
+
 def _integral_expm(M: np.ndarray, t: float) -> np.ndarray:
     """``int_0^t expm(M s) ds`` (Van Loan's block exponential; M may be singular)."""
     from scipy.linalg import expm
@@ -383,7 +429,9 @@ class ObserverDesign:
     reason : str
         Why (a drift that the observer bounds, or why it stays open loop).
     q : float
-        Process-noise weight of the Kalman design (0 for open loop).
+        Process-noise weight of the Kalman design, or the rate of the gradient injection
+        (0 for open loop).
+    form : {"kalman", "gradient"}
     open_poles, closed_poles : tuple of complex
     retention : mapping of str to (float, float)
         Per fault, the fraction of the open-loop step response kept at ``times``.
@@ -398,6 +446,7 @@ class ObserverDesign:
     use: bool
     reason: str
     q: float = 0.0
+    form: str = "kalman"
     open_poles: tuple[complex, ...] = ()
     closed_poles: tuple[complex, ...] = ()
     retention: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
@@ -417,6 +466,7 @@ class ObserverDesign:
             "reason": self.reason,
             "gain": dict(zip(self.states, self.gain, strict=True)),
             "q": self.q,
+            "form": self.form,
             "open_poles": [[p.real, p.imag] for p in self.open_poles],
             "closed_poles": [[p.real, p.imag] for p in self.closed_poles],
             "retention": {f: list(v) for f, v in self.retention.items()},
@@ -435,6 +485,7 @@ def design_observer(
     scale: Sequence[float] | None = None,
     times: Sequence[float] = (1.0, 5.0),
     slow: float | None = None,
+    form: Literal["kalman", "gradient"] = "kalman",
 ) -> ObserverDesign:
     """The strongest Kalman injection that keeps ``keep`` of every fault's response at ``at`` s.
 
@@ -450,6 +501,10 @@ def design_observer(
         Per-state scale of the process noise, ``Q = q diag(scale^2)``; default 1.
     times : sequence of float
         Where :attr:`ObserverDesign.retention` is reported.
+    form : {"kalman", "gradient"}
+        The steady-state Kalman gain (:func:`kalman_gain`, ``Q = q diag(scale^2)``) or the
+        gradient injection (:func:`gradient_gain`, rate ``q``), with ``q`` the largest that
+        keeps ``keep``.
     slow : float, optional
         A mode with real part above ``-slow`` [1/s] drifts (its time constant is longer than
         ``1 / slow``); default ``1 / (4 at)``, a time constant four times the detection horizon.
@@ -483,24 +538,32 @@ def design_observer(
 
     def attempt(q: float) -> tuple[np.ndarray, float] | None:
         try:
-            K = kalman_gain(lin.A, lin.H, q * s2, noise, check=False)
+            if form == "gradient":
+                K = gradient_gain(lin.H, q)
+            else:
+                K = kalman_gain(lin.A, lin.H, q * s2, noise, check=False)
         except SolverError:
+            return None
+        if not seen_stable(lin, K):
             return None
         ret = fault_retention(lin, K, (at,))
         vals = [v[0] for v in ret.values() if math.isfinite(v[0])]
         return K, (min(vals) if vals else 1.0)
 
     try:
-        kalman_gain(lin.A, lin.H, 1e-12 * s2, noise)
+        if form == "gradient":
+            gradient_gain(lin.H, 1.0)
+        else:
+            kalman_gain(lin.A, lin.H, 1e-12 * s2, noise)
     except SolverError as exc:
         return ObserverDesign(gain=zero, use=False, reason=f"open loop: {exc}", **base)
-    lo, hi = -14.0, 8.0  # log10 q
+    lo, hi = (-14.0, 8.0) if form == "kalman" else (-6.0, 4.0)  # log10 q
     best = attempt(10.0**lo)
     if best is None or best[1] < keep:
         return ObserverDesign(
             gain=zero,
             use=False,
-            reason=f"open loop: even the weakest injection keeps less than {keep:g} at {at:g} s",
+            reason=f"open loop: even the weakest {form} injection keeps less than {keep:g} at {at:g} s",
             **base,
         )
     top = attempt(10.0**hi)
@@ -521,8 +584,12 @@ def design_observer(
     return ObserverDesign(
         gain=tuple(float(k) for k in K),
         use=True,
-        reason=f"open loop drifts (pole {max(drifting, key=lambda p: p.real):.3g}); observer keeps >= {keep:g} at {at:g} s",
+        reason=(
+            f"open loop drifts (pole {max(drifting, key=lambda p: p.real):.3g}); {form} observer keeps "
+            f">= {keep:g} at {at:g} s"
+        ),
         q=10.0**lo,
+        form=form,
         closed_poles=tuple(complex(p) for p in np.linalg.eigvals(closed)),
         retention=fault_retention(lin, K, times),
         drift_closed=drift_gain(lin, K),

@@ -29,6 +29,7 @@ from testbed.errors import SimulationError
 from testbed.run.calibrate import calibration as pipeline
 from testbed.run.calibrate.calibration import Calibration, CalibrationFlight, calibrate_from
 from testbed.run.calibrate.identification import identify_unit, scenario_spec
+from testbed.run.calibrate.observers import ObserverCalibration, design_observers
 from testbed.run.calibrate.sensitivity import emulate
 from testbed.run.flights import fly_flight
 from testbed.run.isolate.estimation import estimation_for_unit
@@ -37,11 +38,34 @@ from testbed.run.unit import FdiUnit
 from .setup import worker_setup
 
 
-def unit_setup(campaign: Campaign, unit: int, parameters: dict[str, float] | None = None) -> FdiUnit:
-    """FDI unit ``unit`` in this worker, with its identified ``parameters`` when given."""
+def unit_setup(
+    campaign: Campaign,
+    unit: int,
+    parameters: dict[str, float] | None = None,
+    observers: ObserverCalibration | None = None,
+) -> FdiUnit:
+    """FDI unit ``unit`` in this worker, with its identified ``parameters`` and its designed
+    ``observers`` when given."""
     draw = campaign.calibration_draw(unit, 0)
     fdi = worker_setup(campaign).fdi_for(campaign.scenario(draw), draw.parameter_seed)
-    return fdi.with_parameters(parameters or {})
+    fdi = fdi.with_parameters(parameters or {})
+    return fdi.with_observers(observers.gains) if observers is not None else fdi
+
+
+def observer_task(
+    campaign: Campaign, unit: int, parameters: dict[str, float] | None = None
+) -> ObserverCalibration | dict[str, str]:
+    """Design the observer gains of FDI unit ``unit`` on its calibration flight 0 (a worker
+    task; the flight a single run designs on: the first fit flight, else the first threshold
+    flight), with its identified ``parameters``; ``{"failure": reason}`` when it diverged."""
+    policy = campaign.base.fdi.observer
+    assert policy is not None
+    draw = campaign.calibration_draw(unit, 0)
+    fdi = unit_setup(campaign, unit, parameters)
+    flight = fly_flight(campaign.scenario(draw).fault_free(), fdi, draw.flight_seed)
+    if flight.diverged:
+        return {"failure": f"observer design flight (seed {draw.flight_seed}): {flight.log.divergence}"}
+    return design_observers(fdi, flight, policy)
 
 
 def identify_task(campaign: Campaign, unit: int) -> dict[str, Any]:
@@ -73,12 +97,16 @@ def threshold_flights(campaign: Campaign) -> range:
 
 
 def calibration_flight(
-    campaign: Campaign, unit: int, index: int, parameters: dict[str, float] | None = None
+    campaign: Campaign,
+    unit: int,
+    index: int,
+    parameters: dict[str, float] | None = None,
+    observers: ObserverCalibration | None = None,
 ) -> CalibrationFlight:
     """Fly calibration flight ``index`` of FDI unit ``unit`` and evaluate its bank (a worker task)."""
     draw = campaign.calibration_draw(unit, index)
     scenario = campaign.scenario(draw)
-    fdi = unit_setup(campaign, unit, parameters)
+    fdi = unit_setup(campaign, unit, parameters, observers)
     flight, _ = pipeline.calibration_flight(scenario, fdi, draw.flight_seed, index=index, unit_index=unit)
     return flight
 
@@ -90,14 +118,15 @@ def pooled_calibration(
     key: str,
     unit: int = 0,
     identification: dict[str, Any] | None = None,
+    observers: ObserverCalibration | None = None,
 ) -> Calibration:
     """Thresholds of one unit from its flights (:func:`~testbed.run.calibrate.calibration.calibrate_from`)."""
     params = dict((identification or {}).get("parameters", {}))
-    fdi = unit_setup(campaign, unit, params) if campaign.base.fdi.thresholds.sequential else None
+    fdi = unit_setup(campaign, unit, params, observers) if campaign.base.fdi.thresholds.sequential else None
     cal = calibrate_from(flights, campaign.base.fdi.thresholds, key=key, unit=fdi)
     if identification:
         cal = replace(cal, parameters=params, identification=identification.get("report"))
-    return cal
+    return replace(cal, observers=observers)
 
 
 def identification_failure(unit: int, result: dict[str, Any]) -> SimulationError:
@@ -109,7 +138,7 @@ def sensitivity_task(campaign: Campaign, unit: int, index: int, calibration: Cal
     on calibration flight ``index`` of ``unit`` (a worker task), as a single run makes them."""
     draw = campaign.calibration_draw(unit, index)
     scenario = campaign.scenario(draw)
-    fdi = unit_setup(campaign, unit, calibration.parameters)
+    fdi = unit_setup(campaign, unit, calibration.parameters, calibration.observers)
     flight = fly_flight(scenario, fdi, draw.flight_seed)
     sens = emulate(fdi, flight, calibration, scenario.fdi.thresholds)
     est = estimation_for_unit(scenario, fdi, flight, replace(calibration, sensitivity=sens), draw.flight_seed)

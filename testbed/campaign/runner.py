@@ -25,6 +25,7 @@ from testbed.config.campaign import Campaign, ExecutorConfig, run_id
 from testbed.errors import SimulationError
 from testbed.run.cache import code_version, write_json_atomic
 from testbed.run.calibrate.calibration import Calibration
+from testbed.run.calibrate.observers import ObserverCalibration
 
 from .calibration import (
     CalibrationFlight,
@@ -32,6 +33,7 @@ from .calibration import (
     calibration_record,
     identification_failure,
     identify_task,
+    observer_task,
     pooled_calibration,
     sensitivity_task,
     threshold_flights,
@@ -126,10 +128,27 @@ def _calibrate(
             report = ident[u].get("report")
             for remark in report.notes if report is not None else ():
                 log(f"identification: FDI unit {u}: warning: {remark}")
+    observers: dict[int, ObserverCalibration] = {}
+    if campaign.base.fdi.observer is not None:
+        log(f"observers: {k} FDI unit(s), each designed on its calibration flight 0")
+        with _bar(k, 0, "observers", progress) as bar:
+            jobs = [(u, ident.get(u, {}).get("parameters")) for u in range(k)]
+            for u, res in engine.imap(observer_task, (campaign,), jobs):
+                if isinstance(res, Crashed):
+                    raise SimulationError(f"an observer-design task crashed its worker: {res.reason}")
+                if isinstance(res, dict):
+                    raise identification_failure(u, res)
+                observers[u] = res
+                bar.update(1)
+        for u in range(k):
+            log(
+                f"observers: FDI unit {u}: {len(observers[u].used)} of {len(observers[u].residuals)} "
+                "dynamic generators closed by output injection"
+            )
     span = threshold_flights(campaign)
     log(f"calibration: {k} FDI unit(s) x {len(span)} dispersed fault-free flights")
     flights: dict[int, list[CalibrationFlight]] = {u: [] for u in range(k)}
-    tasks = [(u, j, ident.get(u, {}).get("parameters")) for u in range(k) for j in span]
+    tasks = [(u, j, ident.get(u, {}).get("parameters"), observers.get(u)) for u in range(k) for j in span]
     with _bar(len(tasks), 0, "calibration", progress) as bar:
         for _, flight in engine.imap(calibration_flight, (campaign,), tasks):
             if isinstance(flight, Crashed):
@@ -141,7 +160,12 @@ def _calibrate(
         flights[u].sort(key=lambda f: f.index)
         pooled.append(
             pooled_calibration(
-                campaign, flights[u], key=f"{key}-unit{u}", unit=u, identification=ident.get(u)
+                campaign,
+                flights[u],
+                key=f"{key}-unit{u}",
+                unit=u,
+                identification=ident.get(u),
+                observers=observers.get(u),
             )
         )
         for w in pooled[-1].sequential.warnings if pooled[-1].sequential is not None else ():

@@ -26,6 +26,7 @@ File format::
     name: prop_blade_mc
     base: ../prop_blade.yaml           # a scenario file, relative to this file
     thresholds: {lowpass: 1.0}         # optional: overrides of the base's fdi.thresholds
+    observer: {keep: 0.5, at: 5.0}     # optional: the base's fdi.observer (observer-based residuals)
     root_seed: 20240617
     runs: {faulty: 150, fault_free: 50}
     calibration: {fdi_units: 4, flights: 16}   # flights: default the base's calibration_flights
@@ -71,7 +72,7 @@ from .dispersion import (
     number,
 )
 from .loader import SchemaPatch, build, read_document, shorthand
-from .scenario import Scenario, ThresholdPolicy, check_name, jsonable, load_scenario, require_name
+from .scenario import Observer, Scenario, ThresholdPolicy, check_name, jsonable, load_scenario, require_name
 from .truth import fault_form, fault_schema
 
 Group = Literal["calibration", "faulty", "fault_free", "unit"]
@@ -666,6 +667,7 @@ class CampaignFile:
     name: str | None = None
     description: str = ""
     thresholds: ThresholdPolicy | None = None
+    observer: Observer | None = None
     runs: Runs = field(default_factory=Runs)
     calibration: CalibrationSection = field(default_factory=CalibrationSection)
     faults: tuple[Annotated[FaultFamily, shorthand(fault_form), SchemaPatch(fault_schema)], ...] = ()
@@ -711,6 +713,8 @@ def parse_campaign(doc: YamlDoc, *, base_dir: Path | None = None) -> Campaign:
         except FieldError as exc:
             path = ("thresholds", *exc.path) if exc.path[0] != "faults" else ("thresholds",)
             raise doc.fail(E, path, f"{exc.reason} (in the base scenario, with these overrides)") from None
+    if f.observer is not None:
+        base = replace(base, fdi=replace(base.fdi, observer=f.observer))
     name = f.name if f.name is not None else src.stem
     try:
         return Campaign(

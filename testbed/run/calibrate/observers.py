@@ -32,6 +32,8 @@ from fdi.numeric.observer import (
     design_observer,
     drift_gain,
     fault_retention,
+    observer_gain,
+    seen_stable,
 )
 from testbed.config import Observer
 from testbed.signals.flight import Flight
@@ -109,7 +111,7 @@ def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> Observe
     reports: dict[str, ObserverReport] = {}
 
     lin_of = {name: Linearizer(unit.model, plans[name]) for name in names}
-    values = {**bank.parameters, **bank.gains}
+    values = {**bank.parameters, **dict.fromkeys(bank.gains, 0.0)}  # linearised open loop
 
     def at(k: int, states: dict[str, np.ndarray], name: str) -> LinearGenerator:
         p = plans[name]
@@ -143,46 +145,70 @@ def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> Observe
             for k in points:
                 try:
                     lin = at(int(k), closed_states[name], name)
-                    d = design_observer(lin, noise=noise, keep=policy.keep, at=policy.at)
                 except SolverError:
                     continue
                 lins.append(lin)
-                if d.use:
-                    designs.append(d)
+                for form in ("kalman", "gradient"):
+                    try:
+                        d = design_observer(lin, noise=noise, keep=policy.keep, at=policy.at, form=form)
+                    except SolverError:
+                        continue
+                    if d.use:
+                        designs.append((lin, d))
             if not designs:
-                designs, lins = [d0], lins or [at(mid, open_states[name], name)]
-            reports[name] = _choose(designs, lins, policy)
+                lin0 = at(mid, open_states[name], name)
+                designs, lins = [(lin0, d0)], lins or [lin0]
+            reports[name] = _choose(designs, lins, noise, policy)
     return ObserverCalibration(flight.name, {n: reports[n] for n in names if n in reports})
 
 
+#: Process-noise multipliers tried on each point design: a stronger injection than the
+#: strongest one keeping ``keep`` at one point may be needed to stay stable at every point.
+ROBUST_STEPS = (1.0, 4.0, 16.0, 64.0, 256.0)
+
+
+def _stable_everywhere(lins: Sequence[LinearGenerator], K: np.ndarray) -> bool:
+    return all(seen_stable(lin, K) for lin in lins)
+
+
 def _choose(
-    designs: Sequence[ObserverDesign], lins: Sequence[LinearGenerator], policy: Observer
+    designs: Sequence[tuple[LinearGenerator, ObserverDesign]],
+    lins: Sequence[LinearGenerator],
+    noise: float,
+    policy: Observer,
 ) -> ObserverReport:
-    """The point design that holds at every operating point: stable there, and keeping the
-    most of every fault at ``policy.at`` s (the weakest gain among those keeping ``keep``)."""
+    """A gain that holds at every operating point: among the point designs and their stronger
+    variants (:data:`ROBUST_STEPS`), the weakest that is stable at every point and keeps
+    ``keep`` of every fault ``at`` s after its onset there; failing that, the stable one that
+    keeps the most."""
     scored = []
-    for d in designs:
-        K = np.array(d.gain)
-        stable = all(
-            float(np.max(np.linalg.eigvals(lin.A - K.reshape(-1, 1) @ lin.H.reshape(1, -1)).real)) < 0
-            for lin in lins
-        )
-        if stable:
-            scored.append((d, K, _worst(lins, K)))
-    zero = tuple(0.0 for _ in designs[0].gain)
+    for lin, d in designs:
+        for m in ROBUST_STEPS:
+            try:
+                K = observer_gain(lin, d.form, d.q * m, noise)
+            except SolverError:
+                continue
+            if _stable_everywhere(lins, K):
+                kept = _worst(lins, K, (1.0, 5.0, policy.at))
+                scored.append((d, K, kept))
+                if not kept[2] < policy.keep * (1 - 1e-3):
+                    break  # a stronger one keeps less
+    zero = tuple(0.0 for _ in designs[0][1].gain)
     d_open = max(drift_gain(lin, None) for lin in lins)
     if not scored:
         return ObserverReport(
             zero, "open loop: no designed gain is stable at every operating point", drift_open=d_open
         )
-    good = [x for x in scored if not x[2][1] < policy.keep * (1 - 1e-3)]
+    good = [x for x in scored if not x[2][2] < policy.keep * (1 - 1e-3)]
     if good:
         d, K, kept = min(good, key=lambda x: float(np.linalg.norm(x[1])))
     else:
-        d, K, kept = max(scored, key=lambda x: -math.inf if math.isnan(x[2][1]) else x[2][1])
+        d, K, kept = max(scored, key=lambda x: -math.inf if math.isnan(x[2][2]) else x[2][2])
     return ObserverReport(
-        d.gain,
-        d.reason if good else f"{d.reason}, but only {kept[1]:.2f} at some operating point",
+        tuple(float(k) for k in K),
+        d.reason
+        if good
+        else f"{d.reason.split(';')[0]}; stable everywhere only keeping {kept[2]:.2f} at {policy.at:g} s",
         kept_1s=kept[0],
         kept_5s=kept[1],
         drift_open=d_open,
@@ -190,14 +216,13 @@ def _choose(
     )
 
 
-def _worst(lins: Sequence[LinearGenerator], K: np.ndarray) -> tuple[float, float]:
-    worst = [math.inf, math.inf]
+def _worst(lins: Sequence[LinearGenerator], K: np.ndarray, times: Sequence[float]) -> tuple[float, ...]:
+    """The least share kept at each of ``times``, over the faults and the points (NaN where
+    no fault reaches the residual)."""
+    worst = [math.inf] * len(times)
     for lin in lins:
-        for vals in fault_retention(lin, K, (1.0, 5.0)).values():
+        for vals in fault_retention(lin, K, times).values():
             for i, v in enumerate(vals):
                 if math.isfinite(v):
                     worst[i] = min(worst[i], v)
-    return (
-        worst[0] if math.isfinite(worst[0]) else math.nan,
-        worst[1] if math.isfinite(worst[1]) else math.nan,
-    )
+    return tuple(w if math.isfinite(w) else math.nan for w in worst)
