@@ -264,6 +264,42 @@ class ResidualBank:
             other._c = kernel
         return other
 
+    @property
+    def state_order(self) -> tuple[tuple[str, str], ...]:
+        """``(residual id, state)`` of every integrated state, in the kernel's order."""
+        return tuple((n, s) for n, g in zip(self.names, self.generators, strict=True) for s in g.dynamic)
+
+    def with_initial(self, initial: Mapping[str, float]) -> ResidualBank:
+        """The same bank starting from other initial states (by state name, or
+        ``"<residual id>.<state>"``; the others keep theirs), without compiling again: the
+        initial states are data of the kernel.
+
+        Raises
+        ------
+        SolverError
+            For a name that is no state of the bank.
+        """
+        import copy
+
+        order = self.state_order
+        known = {s for _, s in order} | {f"{n}.{s}" for n, s in order}
+        unknown = sorted(set(initial) - known)
+        if unknown:
+            raise SolverError(f"no state '{unknown[0]}' in the bank{did_you_mean(unknown[0], sorted(known))}")
+        other = copy.copy(self)
+        other._initial = {**self._initial, **{k: float(v) for k, v in initial.items()}}
+        other._plans, other._program, other._python_bank = self._plans, None, None
+        if self._c is not None:
+            kernel = copy.copy(self._c)
+            kernel.x0 = self._c.x0.copy()
+            for i, (n, s) in enumerate(order):
+                for key in (f"{n}.{s}", s):
+                    if key in initial:
+                        kernel.x0[i] = float(initial[key])
+                        break
+            other._c = kernel
+        return other
+
     def with_parameters(self, changes: Mapping[str, float]) -> ResidualBank:
         """The same bank with some parameter values changed, without rebuilding anything: the
         compiled kernel takes its parameters at run time (identification evaluates the bank at
@@ -291,7 +327,7 @@ class ResidualBank:
             other._c = kernel
         return other
 
-    def _cache_key(self, code: str) -> str:
+    def _cache_key(self, code: str, *, initial: bool = True) -> str:
         import hashlib
         import json
 
@@ -301,7 +337,7 @@ class ResidualBank:
             "model": structure_hash(self.model),
             "generators": [[list(g.mso), g.residual] for g in self.generators],
             "integrator": self.integrator,
-            "initial": sorted(self._initial.items()),
+            "initial": sorted(self._initial.items()) if initial else "data",
             "code": code,
             **({"observers": list(self.observers)} if self.observers else {}),
         }
@@ -550,23 +586,31 @@ class ResidualBank:
         plans = [p for p in self.plans if p.name in wanted and p.states]
         if not plans:
             return {}
-        probes = [q for p in plans for q in state_probes(p)]
+        probes: list[GeneratorPlan] = []
+        x0: dict[str, float] = {}
+        flat: list[float] = []
         init = self._initial
-        x0 = {
-            f"{q.name}.{s}": init.get(f"{p.name}.{s}", init.get(s, p.initial[s]))
-            for p in plans
-            for q in state_probes(p)
-            for s in p.states
-        }
+        for p in plans:
+            for q in state_probes(p):
+                probes.append(q)
+                for s in p.states:
+                    v = float(init.get(f"{p.name}.{s}", init.get(s, p.initial[s])))
+                    x0[f"{q.name}.{s}"] = v
+                    flat.append(v)
         program = build_program(probes, initial=x0)
         values = {**self.parameters, **self.gains}
         res = None
         if self._c is not None:
+            import copy
+
             from . import cback
 
-            key = self._cache_key(cback.code_version() + "|states|" + ",".join(p.name for p in plans))
-            kern = cback.kernel(key, lambda: program, values, self.integrator)
+            tag = cback.code_version() + "|states|" + ",".join(p.name for p in plans)
+            kern = cback.kernel(self._cache_key(tag, initial=False), lambda: program, values, self.integrator)
             if kern is not None:
+                kern = copy.copy(kern)
+                kern.x0 = kern.x0.copy()
+                kern.x0[: len(flat)] = flat  # initial states are data: one probe kernel for any
                 res, _, _ = kern.run(t, {k: arrays[k] for k in kern.inputs})
         if res is None:
             res, _ = PythonBank(program, values, self.integrator).run(t, arrays)

@@ -9,8 +9,10 @@ with ``observers=True``):
    (:func:`fdi.numeric.observer.design_observer`);
 2. with that gain the states are integrated again (an observer tracks the measurements, so
    the operating points are the flight's, not a drifted open loop's), the generator is
-   linearised at ``points`` samples and designed at each; the weakest of those gains is kept,
-   and its fault retention is reported as the worst over the points.
+   linearised at ``points`` samples and designed at each (Kalman and gradient injection,
+   :func:`fdi.numeric.observer.design_observer`); the gain kept is the one that holds at every
+   point with the smallest drift bound (:func:`_choose`), its fault retention reported as the
+   worst over the points and the faults.
 
 A generator whose linearisation is stable, whose drift the residual cannot see, or for which
 no injection keeps the policy's share of a fault stays open loop (K = 0), with the reason.
@@ -178,9 +180,11 @@ def _choose(
     policy: Observer,
 ) -> ObserverReport:
     """A gain that holds at every operating point: among the point designs and their stronger
-    variants (:data:`ROBUST_STEPS`), the weakest that is stable at every point and keeps
-    ``keep`` of every fault ``at`` s after its onset there; failing that, the stable one that
-    keeps the most."""
+    variants (:data:`ROBUST_STEPS`) that keep the residual from diverging at every point
+    (:func:`~fdi.numeric.observer.seen_stable`) and keep ``keep`` of every fault ``at`` s after
+    its onset there, the one with the smallest bound on the fault-free drift
+    (:func:`~fdi.numeric.observer.drift_gain` after 60 s, worst point); failing that, the
+    stable one that keeps the most."""
     scored = []
     for lin, d in designs:
         for m in ROBUST_STEPS:
@@ -190,7 +194,7 @@ def _choose(
                 continue
             if _stable_everywhere(lins, K):
                 kept = _worst(lins, K, (1.0, 5.0, policy.at))
-                scored.append((d, K, kept))
+                scored.append((d, K, kept, max(drift_gain(x, K) for x in lins)))
                 if not kept[2] < policy.keep * (1 - 1e-3):
                     break  # a stronger one keeps less
     zero = tuple(0.0 for _ in designs[0][1].gain)
@@ -201,9 +205,9 @@ def _choose(
         )
     good = [x for x in scored if not x[2][2] < policy.keep * (1 - 1e-3)]
     if good:
-        d, K, kept = min(good, key=lambda x: float(np.linalg.norm(x[1])))
+        d, K, kept, drift = min(good, key=lambda x: x[3])
     else:
-        d, K, kept = max(scored, key=lambda x: -math.inf if math.isnan(x[2][2]) else x[2][2])
+        d, K, kept, drift = max(scored, key=lambda x: -math.inf if math.isnan(x[2][2]) else x[2][2])
     return ObserverReport(
         tuple(float(k) for k in K),
         d.reason
@@ -212,7 +216,7 @@ def _choose(
         kept_1s=kept[0],
         kept_5s=kept[1],
         drift_open=d_open,
-        drift_closed=max(drift_gain(lin, K) for lin in lins),
+        drift_closed=drift,
     )
 
 

@@ -304,3 +304,20 @@ def test_bank_states_are_the_integrated_ones(heading, backend) -> None:
     psi = bank.states(t, sig)["r_psi"]["psi"]
     np.testing.assert_allclose(psi, b * (1 - np.exp(-a * t)) / a, rtol=0, atol=1e-12)
     np.testing.assert_allclose(bank.run(t, sig)["r_psi"], -psi, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("backend", ["python", pytest.param("c", marks=needs_cc)])
+def test_with_initial_restarts_the_states_without_compiling(heading, backend) -> None:
+    m, g, _plan = heading
+    t = np.arange(0.0, 5.0, 0.02)
+    sig = {"ypsi": np.full_like(t, 0.3), "yr": np.zeros_like(t)}
+    bank = ResidualBank(m, [g], names=["r_psi"], initial={"psi": 0.0}, backend=backend)
+    moved = bank.with_initial({"r_psi.psi": 0.3})
+    np.testing.assert_allclose(bank.run(t, sig)["r_psi"], 0.3, atol=1e-12)  # open loop keeps the error
+    np.testing.assert_allclose(moved.run(t, sig)["r_psi"], 0.0, atol=1e-12)
+    np.testing.assert_allclose(moved.states(t, sig)["r_psi"]["psi"], 0.3, atol=1e-12)
+    np.testing.assert_allclose(bank.states(t, sig)["r_psi"]["psi"], 0.0, atol=1e-12)
+    if backend == "c":
+        assert moved._c.so_path == bank._c.so_path
+    with pytest.raises(SolverError, match="no state 'phi'"):
+        bank.with_initial({"phi": 1.0})
