@@ -462,6 +462,7 @@ def _calibration(result: RunResult, cal: Calibration) -> dict[str, Any]:
         "fault_free_seconds": _r(cal.monitored_s, 3),
         "parameters": {k: _r(v, 9) for k, v in sorted(cal.parameters.items())},
         "identification": cal.identification.to_dict() if cal.identification is not None else None,
+        "observers": _observers(result, cal),
     }
     if result.scenario is None:
         out["logs"] = list(cal.flights)
@@ -477,6 +478,24 @@ def _calibration(result: RunResult, cal: Calibration) -> dict[str, Any]:
             "warnings": list(seq.warnings),
         }
     return out
+
+
+def _observers(result: RunResult, cal: Calibration) -> dict[str, Any] | None:
+    if cal.observers is None:
+        return None
+    states = dict(zip(result.fdi.names, (g.dynamic for g in result.fdi.generators), strict=True))
+    return {
+        n: {
+            "used": r.used,
+            "gain": {s: _r(k, 9) for s, k in zip(states.get(n, ()), r.gain, strict=False)},
+            "reason": r.reason,
+            "kept_1s": _r(r.kept_1s, 4),
+            "kept_5s": _r(r.kept_5s, 4),
+            "drift_open": _r(r.drift_open, 4),
+            "drift_closed": _r(r.drift_closed, 4),
+        }
+        for n, r in cal.observers.residuals.items()
+    }
 
 
 def _channels(fl: Flight) -> dict[str, Any]:
@@ -633,6 +652,17 @@ def human_summary(s: dict[str, Any]) -> str:
                 f"    margin level {est['level']:.1f} (scaled), model-error floor {est['floor']:.1f} (raw); "
                 f"not estimated: {', '.join(est['unestimated']) or '-'}"
             )
+    obs = s["calibration"].get("observers") if isinstance(s.get("calibration"), dict) else None
+    if obs:
+        used = [n for n, o in obs.items() if o["used"]]
+        lines.append(
+            f"  observers: {len(used)} of {len(obs)} dynamic generators closed by output injection"
+            + (
+                f" (keep >= {min(o['kept_1s'] for n, o in obs.items() if n in used and o['kept_1s'] is not None):.2f} of a fault at 1 s)"
+                if used and any(obs[n]["kept_1s"] is not None for n in used)
+                else ""
+            )
+        )
     left = [r for r in s["residuals"] if r.get("excluded")]
     if left:
         reasons: dict[str, int] = {}
