@@ -17,6 +17,11 @@ dynamics the truth model has and the FDI model lacks, or integrator drift. A sec
 the observer policy (``keep`` at ``at``) in condition 1; a third gives every generator's design.
 
     python tests/benchmarks/observer_residuals.py [CAMPAIGN] [UNIT] > docs/experiments/observer-residuals.md
+    python tests/benchmarks/observer_residuals.py --noise-free [CAMPAIGN] [UNIT]
+
+``--noise-free`` calibrates only condition 6 with every sensor's noise off as well, and prints
+the two counts: what is left out then is the deterministic FDI-model/truth difference,
+measured against the rule's noise-relative limit.
 """
 
 from __future__ import annotations
@@ -51,8 +56,19 @@ POLICY = Observer(keep=0.5, at=1.0)
 SWEEP = ((0.5, 5.0), (0.5, 1.0), (0.3, 1.0), (0.2, 1.0), (0.1, 1.0))
 
 
+NOISE = [True]  # False: sensor noise off too (--noise-free)
+
+
 def _variant(sc: Scenario, calm: bool, nobias: bool) -> Scenario:
     tr = sc.truth
+    if not NOISE[0]:
+        tr = replace(
+            tr,
+            sensors=tuple(
+                replace(s, errors=tuple((k, replace(e, noise=0.0, bias=0.0)) for k, e in s.errors))
+                for s in tr.sensors
+            ),
+        )
     if calm:
         tr = replace(
             tr,
@@ -128,6 +144,20 @@ def _f(x: float, nd: int = 2) -> str:
 
 
 def main(argv: list[str]) -> int:
+    if "--noise-free" in argv:
+        argv = [a for a in argv if a != "--noise-free"]
+        NOISE[0] = False
+        camp = load_campaign(
+            Path(argv[1]) if len(argv) > 1 else ROOT / "scenarios" / "campaigns" / "sensor_suite_mc_seq.yaml"
+        )
+        u = int(argv[2]) if len(argv) > 2 else 0
+        for pol in (None, POLICY):
+            cal = calibrate(camp, u, pol, calm=True, exact=True, nobias=True, truth_start=True)
+            print(
+                f"noise-free, {'observers' if pol else 'open loop'}: {len(cal.excluded)} of {len(cal.residuals)} left out"
+            )
+        print(stamp_line([camp.root_seed]))
+        return 0
     path = Path(argv[1]) if len(argv) > 1 else ROOT / "scenarios" / "campaigns" / "sensor_suite_mc_seq.yaml"
     u = int(argv[2]) if len(argv) > 2 else 0
     camp = load_campaign(path)
