@@ -286,17 +286,19 @@ class ResidualBank:
         unknown = sorted(set(initial) - known)
         if unknown:
             raise SolverError(f"no state '{unknown[0]}' in the bank{did_you_mean(unknown[0], sorted(known))}")
+        plain = {k for k in initial if "." not in k}
+        merged = {k: v for k, v in self._initial.items() if not ("." in k and k.split(".", 1)[1] in plain)}
+        merged.update({k: float(v) for k, v in initial.items()})  # a plain name now wins over older entries
         other = copy.copy(self)
-        other._initial = {**self._initial, **{k: float(v) for k, v in initial.items()}}
+        other._initial = merged
         other._plans, other._program, other._python_bank = self._plans, None, None
         if self._c is not None:
             kernel = copy.copy(self._c)
             kernel.x0 = self._c.x0.copy()
             for i, (n, s) in enumerate(order):
-                for key in (f"{n}.{s}", s):
-                    if key in initial:
-                        kernel.x0[i] = float(initial[key])
-                        break
+                value = merged.get(f"{n}.{s}", merged.get(s))
+                if value is not None:
+                    kernel.x0[i] = float(value)
             other._c = kernel
         return other
 
@@ -339,7 +341,12 @@ class ResidualBank:
             "integrator": self.integrator,
             "initial": sorted(self._initial.items()) if initial else "data",
             "code": code,
-            **({"observers": list(self.observers)} if self.observers else {}),
+            # by position: the key names no residual, and the generators are keyed by position
+            **(
+                {"observers": [i for i, n in enumerate(self.names) if n in self.observers]}
+                if self.observers
+                else {}
+            ),
         }
         return hashlib.sha256(json.dumps(payload).encode()).hexdigest()[:24]
 
@@ -605,7 +612,8 @@ class ResidualBank:
 
             from . import cback
 
-            tag = cback.code_version() + "|states|" + ",".join(p.name for p in plans)
+            where = ",".join(str(self.names.index(p.name)) for p in plans)
+            tag = cback.code_version() + "|states|" + where
             kern = cback.kernel(self._cache_key(tag, initial=False), lambda: program, values, self.integrator)
             if kern is not None:
                 kern = copy.copy(kern)

@@ -37,6 +37,10 @@ class _Printer(C99CodePrinter):
     def _print_Exp1(self, expr: sp.Expr) -> str:
         return "2.71828182845904523536"
 
+    def _print_FiniteOrZero(self, expr: sp.Expr) -> str:
+        a = self._print(expr.args[0])
+        return f"((fabs({a}) < HUGE_VAL) ? ({a}) : 0.0)"
+
     def _print_sign(self, expr: sp.Expr) -> str:
         a = self._print(expr.args[0])
         return f"((double)(({a}) > 0) - (double)(({a}) < 0))"

@@ -27,6 +27,19 @@ from ..model.symbolic import Role
 from ..resgen.generator import GeneratorBlock, ResidualGenerator
 
 
+class FiniteOrZero(sp.Function):
+    """``x`` where it is finite, else 0 (an observer's innovation that is not finite, a
+    dropped-out measurement, injects nothing: the states carry on open loop)."""
+
+    nargs = 1
+
+    @classmethod
+    def eval(cls, x: sp.Expr) -> sp.Expr | None:
+        if x.is_Number:
+            return x if x.is_finite else sp.Integer(0)
+        return None
+
+
 @dataclass(frozen=True)
 class Assign:
     """``var = expr``."""

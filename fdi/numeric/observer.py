@@ -36,8 +36,9 @@ import sympy as sp
 
 from ..errors import SolverError
 from ..model.structural import StructuralModel
-from .ir import Assign, GeneratorPlan, Step, step_inputs, step_outputs
+from .ir import Assign, FiniteOrZero, GeneratorPlan, Step, step_inputs, step_outputs
 from .pyback import _MATH, _compile, _CompiledStep, _solve
+from .solvers import FLAG_PREVIOUS
 
 GAIN_PREFIX = "K__"
 """Reserved prefix of the gain parameters of observer generators."""
@@ -59,8 +60,9 @@ def observer_plan(plan: GeneratorPlan) -> GeneratorPlan:
 
     The steps the residual needs move from ``post`` into the right-hand side, the residual is
     evaluated there as :data:`INNOVATION`, and each derivative gets one injected step
-    ``obs__dx = dx - K__<name>__<x> * obs__r``. With every gain zero the states are those of the
-    open-loop plan (the residual is then computed at every stage for nothing).
+    ``obs__dx = dx - K__<name>__<x> * FiniteOrZero(obs__r)``: an innovation that is not finite
+    (a dropped-out measurement) injects nothing. With every gain zero the states are those of
+    the open-loop plan, bit for bit (the residual is then computed at every stage for nothing).
 
     Raises
     ------
@@ -90,7 +92,7 @@ def observer_plan(plan: GeneratorPlan) -> GeneratorPlan:
     derivs = []
     for s, d in zip(plan.states, plan.derivatives, strict=True):
         k = sp.Symbol(gain_name(plan.name, s), real=True)
-        steps.append(Assign(_injected(d), sp.Symbol(d, real=True) - k * r, "observer"))
+        steps.append(Assign(_injected(d), sp.Symbol(d, real=True) - k * FiniteOrZero(r), "observer"))
         derivs.append(_injected(d))
     gains = tuple(gain_name(plan.name, s) for s in plan.states)
     return replace(
@@ -185,14 +187,19 @@ class _PlanEvaluator:
         name, delta = bump if bump is not None else ("", 0.0)
         if name in env:
             env[name] += delta
-        for cs in self.steps:
-            if cs.scal is not None:
-                env[cs.outputs[0]] = float(cs.scal(*[env[a] for a in cs.args]))
-            else:
-                _solve(cs.fresh(), env)  # every evaluation starts from the same guess
-            if name in cs.outputs:
-                env[name] += delta
-        r = float(self.res(*[env[a] for a in self.res_args]))
+        try:
+            for cs in self.steps:
+                if cs.scal is not None:
+                    env[cs.outputs[0]] = float(cs.scal(*[env[a] for a in cs.args]))
+                elif _solve(cs.fresh(), env) & FLAG_PREVIOUS:  # every evaluation starts from the same guess
+                    raise SolverError(f"generator {self.plan.name}: {cs.outputs} cannot be solved here")
+                if name in cs.outputs:
+                    env[name] += delta
+            r = float(self.res(*[env[a] for a in self.res_args]))
+        except (ValueError, ZeroDivisionError, OverflowError) as exc:
+            raise SolverError(
+                f"generator {self.plan.name}: not defined at this operating point ({exc})"
+            ) from None
         if name == INNOVATION:
             r += delta
         return np.array([env[d] for d in self.plan.derivatives], dtype=float), r
@@ -354,6 +361,19 @@ def seen_stable(lin: LinearGenerator, K: np.ndarray, *, growth: float = GROWTH) 
     return drift_gain(lin, K) <= drift_gain(lin, None) * (1 + 1e-9)
 
 
+MAX_RATE_DT = 0.5
+"""The fastest closed-loop mode times the sample period: RK4 is stable on the negative real
+axis up to 2.79; half of one keeps it accurate."""
+
+
+def fast_enough(lin: LinearGenerator, K: np.ndarray, dt: float | None) -> bool:
+    """Is every closed-loop mode slow enough for a fixed step ``dt`` (:data:`MAX_RATE_DT`)?"""
+    if dt is None:
+        return True
+    closed = lin.A - np.asarray(K, dtype=float).reshape(-1, 1) @ lin.H.reshape(1, -1)
+    return float(np.max(np.abs(np.linalg.eigvals(closed)))) * float(dt) <= MAX_RATE_DT
+
+
 def observer_gain(lin: LinearGenerator, form: str, q: float, noise: float) -> np.ndarray:
     """The gain of a design ``form`` ("kalman": process-noise weight ``q``; "gradient": rate ``q``)."""
     if form == "gradient":
@@ -486,6 +506,7 @@ def design_observer(
     times: Sequence[float] = (1.0, 5.0),
     slow: float | None = None,
     form: Literal["kalman", "gradient"] = "kalman",
+    dt: float | None = None,
 ) -> ObserverDesign:
     """The strongest Kalman injection that keeps ``keep`` of every fault's response at ``at`` s.
 
@@ -505,6 +526,9 @@ def design_observer(
         The steady-state Kalman gain (:func:`kalman_gain`, ``Q = q diag(scale^2)``) or the
         gradient injection (:func:`gradient_gain`, rate ``q``), with ``q`` the largest that
         keeps ``keep``.
+    dt : float, optional
+        The sample period the generator is integrated at: no closed-loop mode may be faster
+        than ``MAX_RATE_DT / dt`` (fixed-step RK4 would go unstable or ring).
     slow : float, optional
         A mode with real part above ``-slow`` [1/s] drifts (its time constant is longer than
         ``1 / slow``); default ``1 / (4 at)``, a time constant four times the detection horizon.
@@ -544,7 +568,7 @@ def design_observer(
                 K = kalman_gain(lin.A, lin.H, q * s2, noise, check=False)
         except SolverError:
             return None
-        if not seen_stable(lin, K):
+        if not seen_stable(lin, K) or not fast_enough(lin, K, dt):
             return None
         ret = fault_retention(lin, K, (at,))
         vals = [v[0] for v in ret.values() if math.isfinite(v[0])]

@@ -34,7 +34,15 @@ IMPLICIT_TOL = 1e-10
 IMPLICIT_FD = 1e-7
 """Relative forward-difference step of the implicit-step Jacobian."""
 
-_MATH = [{"atan2": math.atan2, "sign": lambda x: math.copysign(1.0, x) if x else 0.0}, "math"]
+_MATH = [
+    {
+        "atan2": math.atan2,
+        "sign": lambda x: math.copysign(1.0, x) if x else 0.0,
+        "FiniteOrZero": lambda x: x if math.isfinite(x) else 0.0,
+    },
+    "math",
+]
+_NUMPY = [{"FiniteOrZero": lambda x: np.where(np.isfinite(x), x, 0.0)}, "numpy"]
 
 
 def midpoints(u: np.ndarray, t: np.ndarray) -> np.ndarray:
@@ -90,7 +98,7 @@ def _compile(step: Step, guesses: Mapping[str, float]) -> _CompiledStep:
         return _CompiledStep(
             step,
             args,
-            vec=sp.lambdify(syms, step.expr, modules="numpy", cse=True),
+            vec=sp.lambdify(syms, step.expr, modules=_NUMPY, cse=True),
             scal=sp.lambdify(syms, step.expr, modules=_MATH, cse=True),
             outputs=(step.var,),
         )
@@ -142,7 +150,7 @@ class _Generator:
         args = _args([g.residual])
         syms = [sp.Symbol(a, real=True) for a in args]
         self.res_args = args
-        self.res_vec = sp.lambdify(syms, g.residual, modules="numpy", cse=True)
+        self.res_vec = sp.lambdify(syms, g.residual, modules=_NUMPY, cse=True)
         self.res_scal = sp.lambdify(syms, g.residual, modules=_MATH, cse=True)
 
     def fresh(self) -> _Generator:

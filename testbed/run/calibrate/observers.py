@@ -33,6 +33,7 @@ from fdi.numeric.observer import (
     ObserverDesign,
     design_observer,
     drift_gain,
+    fast_enough,
     fault_retention,
     observer_gain,
     seen_stable,
@@ -124,7 +125,9 @@ def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> Observe
     for name in names:
         noise = _noise(open_res[name], dt)
         try:
-            d = design_observer(at(mid, open_states[name], name), noise=noise, keep=policy.keep, at=policy.at)
+            d = design_observer(
+                at(mid, open_states[name], name), noise=noise, keep=policy.keep, at=policy.at, dt=dt
+            )
         except SolverError as exc:
             reports[name] = ObserverReport(tuple(0.0 for _ in plans[name].states), f"open loop: {exc}")
             continue
@@ -152,15 +155,23 @@ def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> Observe
                 lins.append(lin)
                 for form in ("kalman", "gradient"):
                     try:
-                        d = design_observer(lin, noise=noise, keep=policy.keep, at=policy.at, form=form)
+                        d = design_observer(
+                            lin, noise=noise, keep=policy.keep, at=policy.at, form=form, dt=dt
+                        )
                     except SolverError:
                         continue
                     if d.use:
                         designs.append((lin, d))
             if not designs:
-                lin0 = at(mid, open_states[name], name)
+                try:
+                    lin0 = at(mid, open_states[name], name)
+                except SolverError as exc:
+                    reports[name] = ObserverReport(
+                        tuple(0.0 for _ in plans[name].states), f"open loop: {exc}"
+                    )
+                    continue
                 designs, lins = [(lin0, d0)], lins or [lin0]
-            reports[name] = _choose(designs, lins, noise, policy)
+            reports[name] = _choose(designs, lins, noise, policy, dt)
     return ObserverCalibration(flight.name, {n: reports[n] for n in names if n in reports})
 
 
@@ -178,6 +189,7 @@ def _choose(
     lins: Sequence[LinearGenerator],
     noise: float,
     policy: Observer,
+    dt: float,
 ) -> ObserverReport:
     """A gain that holds at every operating point: among the point designs and their stronger
     variants (:data:`ROBUST_STEPS`) that keep the residual from diverging at every point
@@ -192,7 +204,7 @@ def _choose(
                 K = observer_gain(lin, d.form, d.q * m, noise)
             except SolverError:
                 continue
-            if _stable_everywhere(lins, K):
+            if _stable_everywhere(lins, K) and all(fast_enough(lin, K, dt) for lin in lins):
                 kept = _worst(lins, K, (1.0, 5.0, policy.at))
                 scored.append((d, K, kept, max(drift_gain(x, K) for x in lins)))
                 if not kept[2] < policy.keep * (1 - 1e-3):

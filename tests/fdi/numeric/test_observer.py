@@ -321,3 +321,72 @@ def test_with_initial_restarts_the_states_without_compiling(heading, backend) ->
         assert moved._c.so_path == bank._c.so_path
     with pytest.raises(SolverError, match="no state 'phi'"):
         bank.with_initial({"phi": 1.0})
+
+
+@needs_cc
+def test_a_dropped_out_measurement_injects_nothing(heading) -> None:
+    """NaN compass samples: zero gains give the open loop's numbers bit for bit, and a designed
+    observer carries on open loop through the gap and tracks again after it."""
+    m, g, _plan = heading
+    t = np.arange(0.0, 20.0, 0.02)
+    ypsi = np.full_like(t, 0.2)
+    ypsi[(t > 5.0) & (t < 6.0)] = np.nan
+    sig = {"ypsi": ypsi, "yr": np.zeros_like(t)}
+    open_loop = ResidualBank(m, [g], names=["r_psi"], initial={"psi": 0.0}, backend="c")
+    zero = ResidualBank(
+        m, [g], names=["r_psi"], initial={"psi": 0.0}, observers={"r_psi": [0.0]}, backend="c"
+    )
+    assert zero.run(t, sig)["r_psi"].tobytes() == open_loop.run(t, sig)["r_psi"].tobytes()
+    for backend in ("c", "python"):
+        obs = ResidualBank(
+            m, [g], names=["r_psi"], initial={"psi": 0.0}, observers={"r_psi": [-0.5]}, backend=backend
+        )
+        r = obs.run(t, sig)["r_psi"]
+        gap = (t > 5.0) & (t < 6.0)
+        assert np.all(np.isnan(r[gap])) and np.all(np.isfinite(r[~gap]))
+        assert abs(r[-1]) < 1e-3  # tracking again
+
+
+@needs_cc
+def test_observer_kernels_are_keyed_by_position(heading) -> None:
+    """Two copies of one generator under swapped names, an observer on one name: each bank's
+    kernel is its own (C agrees with the reference backend)."""
+    m, g, _plan = heading
+    g2 = g
+    t = np.arange(0.0, 10.0, 0.02)
+    sig = {"ypsi": np.full_like(t, 0.1), "yr": np.full_like(t, 0.01)}
+    for names in (["a", "b"], ["b", "a"]):
+        kw = {"names": names, "initial": {"psi": 0.0}, "observers": {"a": [-0.3]}}
+        c = ResidualBank(m, [g, g2], backend="c", **kw).run(t, sig)
+        py = ResidualBank(m, [g, g2], backend="python", **kw).run(t, sig)
+        for n in names:
+            np.testing.assert_allclose(c[n], py[n], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("backend", ["python", pytest.param("c", marks=needs_cc)])
+def test_with_initial_precedence_is_the_same_on_both_backends(heading, backend) -> None:
+    m, g, _plan = heading
+    t = np.arange(0.0, 1.0, 0.02)
+    sig = {"ypsi": np.zeros_like(t), "yr": np.zeros_like(t)}
+    bank = ResidualBank(m, [g], names=["r_psi"], initial={"r_psi.psi": 5.0}, backend=backend)
+    later = bank.with_initial({"psi": 3.0})  # a plain name given later wins
+    np.testing.assert_allclose(later.states(t, sig)["r_psi"]["psi"], 3.0)
+    np.testing.assert_allclose(later.run(t, sig)["r_psi"], -3.0)
+    again = later.with_initial({"psi": 1.0, "r_psi.psi": 2.0})  # the residual's own entry wins
+    np.testing.assert_allclose(again.run(t, sig)["r_psi"], -2.0)
+
+
+def test_linearising_outside_the_domain_is_a_solver_error() -> None:
+    m = native_model_from_text(
+        """
+variables: {unknown: [x], measured: [y, u]}
+derivatives: {dx: x}
+equations:
+  - {id: e1, eq: "dx = u"}
+  - {id: e2, eq: "y = sqrt(x)", fault: true}
+"""
+    )
+    g = residual_generator(m, m.equation_names, "e2")
+    plan = build_plan(m, g)
+    with pytest.raises(SolverError, match="not defined at this operating point"):
+        linearize(m, plan, {}, {"y": 1.0, "u": 0.0}, [-1.0])
