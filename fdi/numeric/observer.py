@@ -322,6 +322,49 @@ def kalman_gain(A: np.ndarray, H: np.ndarray, Q: np.ndarray, R: float, *, check:
     return (P @ Hm.T).ravel() / float(R)
 
 
+OBSERVABLE_TOL = 0.05
+"""A direction the residual sees more weakly than this share of the strongest one, through
+``H, HA, ..., HA^(n-1)``, is left alone by :func:`observable_kalman_gain` (a body-velocity
+error across the measured direction, seen only through rotation rates of a few 0.01 rad/s)."""
+
+
+def observable_subspace(A: np.ndarray, H: np.ndarray, tol: float = OBSERVABLE_TOL) -> np.ndarray:
+    """An orthonormal basis (n, k) of the directions the residual sees (the row space of the
+    observability matrix, singular values above ``tol`` of the largest)."""
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    rows = [np.asarray(H, dtype=float).reshape(1, -1)]
+    for _ in range(A.shape[0] - 1):
+        rows.append(rows[-1] @ A)
+    _, sv, vt = np.linalg.svd(np.vstack(rows))
+    if not len(sv) or sv[0] == 0.0:
+        return np.zeros((A.shape[0], 0))
+    return vt[sv > tol * sv[0]].T
+
+
+def observable_kalman_gain(
+    A: np.ndarray, H: np.ndarray, Q: np.ndarray, R: float, *, tol: float = OBSERVABLE_TOL
+) -> np.ndarray:
+    """The Kalman gain of the part of ``(A, H)`` the residual sees (:func:`observable_subspace`),
+    zero across it: ``K = V K_o`` with ``K_o`` the Kalman gain of ``(V' A V, H V)``. Where a
+    drifting mode is not seen, :func:`kalman_gain` has no stabilising solution; this one leaves
+    that mode as it is (it cannot move the residual).
+
+    Raises
+    ------
+    SolverError
+        When the residual sees nothing, or the reduced Riccati equation has no stabilising
+        solution.
+    """
+    A = np.atleast_2d(np.asarray(A, dtype=float))
+    V = observable_subspace(A, H, tol)
+    if V.shape[1] == 0:
+        raise SolverError("the residual does not depend on the states: nothing to inject")
+    Ko = kalman_gain(
+        V.T @ A @ V, np.asarray(H, dtype=float) @ V, V.T @ np.asarray(Q, dtype=float) @ V, R, check=False
+    )
+    return V @ Ko
+
+
 def gradient_gain(H: np.ndarray, rate: float) -> np.ndarray:
     """The output injection along the residual's gradient, ``K = rate H' / |H|^2``: the error
     component the residual sees decays at ``rate`` [1/s], the others are left alone. Where the
@@ -375,9 +418,12 @@ def fast_enough(lin: LinearGenerator, K: np.ndarray, dt: float | None) -> bool:
 
 
 def observer_gain(lin: LinearGenerator, form: str, q: float, noise: float) -> np.ndarray:
-    """The gain of a design ``form`` ("kalman": process-noise weight ``q``; "gradient": rate ``q``)."""
+    """The gain of a design ``form`` ("kalman" and "observable": process-noise weight ``q``;
+    "gradient": rate ``q``)."""
     if form == "gradient":
         return gradient_gain(lin.H, q)
+    if form == "observable":
+        return observable_kalman_gain(lin.A, lin.H, q * np.eye(len(lin.states)), noise)
     return kalman_gain(lin.A, lin.H, q * np.eye(len(lin.states)), noise, check=False)
 
 
@@ -451,7 +497,7 @@ class ObserverDesign:
     q : float
         Process-noise weight of the Kalman design, or the rate of the gradient injection
         (0 for open loop).
-    form : {"kalman", "gradient"}
+    form : {"kalman", "observable", "gradient"}
     open_poles, closed_poles : tuple of complex
     retention : mapping of str to (float, float)
         Per fault, the fraction of the open-loop step response kept at ``times``.
@@ -466,7 +512,7 @@ class ObserverDesign:
     use: bool
     reason: str
     q: float = 0.0
-    form: str = "kalman"
+    form: str = "kalman"  #: "kalman", "observable" or "gradient"
     open_poles: tuple[complex, ...] = ()
     closed_poles: tuple[complex, ...] = ()
     retention: Mapping[str, tuple[float, ...]] = field(default_factory=dict)
@@ -505,7 +551,7 @@ def design_observer(
     scale: Sequence[float] | None = None,
     times: Sequence[float] = (1.0, 5.0),
     slow: float | None = None,
-    form: Literal["kalman", "gradient"] = "kalman",
+    form: Literal["kalman", "observable", "gradient"] = "kalman",
     dt: float | None = None,
 ) -> ObserverDesign:
     """The strongest Kalman injection that keeps ``keep`` of every fault's response at ``at`` s.
@@ -522,10 +568,10 @@ def design_observer(
         Per-state scale of the process noise, ``Q = q diag(scale^2)``; default 1.
     times : sequence of float
         Where :attr:`ObserverDesign.retention` is reported.
-    form : {"kalman", "gradient"}
-        The steady-state Kalman gain (:func:`kalman_gain`, ``Q = q diag(scale^2)``) or the
-        gradient injection (:func:`gradient_gain`, rate ``q``), with ``q`` the largest that
-        keeps ``keep``.
+    form : {"kalman", "observable", "gradient"}
+        The steady-state Kalman gain (:func:`kalman_gain`, ``Q = q diag(scale^2)``), the same
+        on the directions the residual sees (:func:`observable_kalman_gain`), or the gradient
+        injection (:func:`gradient_gain`, rate ``q``), with ``q`` the largest that keeps ``keep``.
     dt : float, optional
         The sample period the generator is integrated at: no closed-loop mode may be faster
         than ``MAX_RATE_DT / dt`` (fixed-step RK4 would go unstable or ring).
@@ -564,6 +610,8 @@ def design_observer(
         try:
             if form == "gradient":
                 K = gradient_gain(lin.H, q)
+            elif form == "observable":
+                K = observable_kalman_gain(lin.A, lin.H, q * s2, noise)
             else:
                 K = kalman_gain(lin.A, lin.H, q * s2, noise, check=False)
         except SolverError:
@@ -577,6 +625,8 @@ def design_observer(
     try:
         if form == "gradient":
             gradient_gain(lin.H, 1.0)
+        elif form == "observable":
+            observable_kalman_gain(lin.A, lin.H, 1e-12 * s2, noise)
         else:
             kalman_gain(lin.A, lin.H, 1e-12 * s2, noise)
     except SolverError as exc:

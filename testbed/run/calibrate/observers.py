@@ -153,7 +153,7 @@ def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> Observe
                 except SolverError:
                     continue
                 lins.append(lin)
-                for form in ("kalman", "gradient"):
+                for form in ("kalman", "observable", "gradient"):
                     try:
                         d = design_observer(
                             lin, noise=noise, keep=policy.keep, at=policy.at, form=form, dt=dt

@@ -390,3 +390,23 @@ equations:
     plan = build_plan(m, g)
     with pytest.raises(SolverError, match="not defined at this operating point"):
         linearize(m, plan, {}, {"y": 1.0, "u": 0.0}, [-1.0])
+
+
+def test_observable_kalman_gain_designs_the_seen_part_only() -> None:
+    """A double integrator seen through its position, plus an integrator the residual never
+    sees: the full Riccati design has no stabilising solution, the observable one gives the
+    textbook gains on (v, p) and zero on the unseen state."""
+    from fdi.numeric.observer import observable_kalman_gain, observable_subspace
+
+    A = np.zeros((3, 3))
+    A[1, 0] = 1.0  # p' = v; v' = w; z' = 0 unseen
+    H = np.array([0.0, -1.0, 0.0])
+    q, R = 0.3, 0.02
+    Q = np.diag([q, 0.0, 1.0])
+    with pytest.raises(SolverError, match="not detectable"):
+        kalman_gain(A, H, Q, R)
+    V = observable_subspace(A, H)
+    assert V.shape == (3, 2) and np.allclose(V[2], 0.0)
+    K = observable_kalman_gain(A, H, Q, R)
+    w = (q / R) ** 0.25
+    np.testing.assert_allclose(K, [-math.sqrt(q / R), -math.sqrt(2.0) * w, 0.0], rtol=1e-9, atol=1e-12)
