@@ -417,14 +417,24 @@ def fast_enough(lin: LinearGenerator, K: np.ndarray, dt: float | None) -> bool:
     return float(np.max(np.abs(np.linalg.eigvals(closed)))) * float(dt) <= MAX_RATE_DT
 
 
-def observer_gain(lin: LinearGenerator, form: str, q: float, noise: float) -> np.ndarray:
-    """The gain of a design ``form`` ("kalman" and "observable": process-noise weight ``q``;
-    "gradient": rate ``q``)."""
+def observer_gain(
+    lin: LinearGenerator,
+    form: str,
+    q: float,
+    noise: float,
+    *,
+    scale2: np.ndarray | None = None,
+    check: bool = False,
+) -> np.ndarray:
+    """The gain of a design ``form`` ("kalman" and "observable": process-noise weight ``q``,
+    ``Q = q scale2``, default ``q I``; "gradient": rate ``q``). ``check`` tests the full
+    Kalman design's detectability first (:func:`kalman_gain`)."""
     if form == "gradient":
         return gradient_gain(lin.H, q)
+    Q = q * (scale2 if scale2 is not None else np.eye(len(lin.states)))
     if form == "observable":
-        return observable_kalman_gain(lin.A, lin.H, q * np.eye(len(lin.states)), noise)
-    return kalman_gain(lin.A, lin.H, q * np.eye(len(lin.states)), noise, check=False)
+        return observable_kalman_gain(lin.A, lin.H, Q, noise)
+    return kalman_gain(lin.A, lin.H, Q, noise, check=check)
 
 
 def _integral_expm(M: np.ndarray, t: float) -> np.ndarray:
@@ -608,12 +618,7 @@ def design_observer(
 
     def attempt(q: float) -> tuple[np.ndarray, float] | None:
         try:
-            if form == "gradient":
-                K = gradient_gain(lin.H, q)
-            elif form == "observable":
-                K = observable_kalman_gain(lin.A, lin.H, q * s2, noise)
-            else:
-                K = kalman_gain(lin.A, lin.H, q * s2, noise, check=False)
+            K = observer_gain(lin, form, q, noise, scale2=s2)
         except SolverError:
             return None
         if not seen_stable(lin, K) or not fast_enough(lin, K, dt):
@@ -623,12 +628,7 @@ def design_observer(
         return K, (min(vals) if vals else 1.0)
 
     try:
-        if form == "gradient":
-            gradient_gain(lin.H, 1.0)
-        elif form == "observable":
-            observable_kalman_gain(lin.A, lin.H, 1e-12 * s2, noise)
-        else:
-            kalman_gain(lin.A, lin.H, 1e-12 * s2, noise)
+        observer_gain(lin, form, 1.0 if form == "gradient" else 1e-12, noise, scale2=s2, check=True)
     except SolverError as exc:
         return ObserverDesign(gain=zero, use=False, reason=f"open loop: {exc}", **base)
     lo, hi = (-14.0, 8.0) if form == "kalman" else (-6.0, 4.0)  # log10 q

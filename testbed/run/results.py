@@ -655,13 +655,10 @@ def human_summary(s: dict[str, Any]) -> str:
     obs = s["calibration"].get("observers") if isinstance(s.get("calibration"), dict) else None
     if obs:
         used = [n for n, o in obs.items() if o["used"]]
+        kept = [obs[n]["kept_1s"] for n in used if obs[n]["kept_1s"] is not None]
+        share = f" (keep >= {min(kept):.2f} of a fault at 1 s)" if kept else ""
         lines.append(
-            f"  observers: {len(used)} of {len(obs)} dynamic generators closed by output injection"
-            + (
-                f" (keep >= {min(o['kept_1s'] for n, o in obs.items() if n in used and o['kept_1s'] is not None):.2f} of a fault at 1 s)"
-                if used and any(obs[n]["kept_1s"] is not None for n in used)
-                else ""
-            )
+            f"  observers: {len(used)} of {len(obs)} dynamic generators closed by output injection{share}"
         )
     left = [r for r in s["residuals"] if r.get("excluded")]
     if left:

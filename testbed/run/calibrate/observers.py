@@ -98,7 +98,8 @@ def _noise(r: np.ndarray, dt: float) -> float:
 def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> ObserverCalibration:
     """Design the observer gains of ``unit`` on the fault-free ``flight`` (module docstring)."""
     bank = unit.bank
-    names = [n for n in bank.observers if not unit.evaluable(flight).get(n)]
+    why = unit.evaluable(flight)
+    names = [n for n in bank.observers if not why.get(n)]
     if not names:
         return ObserverCalibration(flight.name)
     t = flight.time
@@ -108,11 +109,11 @@ def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> Observe
     with np.errstate(all="ignore"):
         open_res = bank.run(t, sig, only=names)
         open_states = bank.states(t, sig, only=names)
+    noise = {name: _noise(open_res[name], dt) for name in names}
     n = len(t)
     mid = n // 2
     points = np.unique(np.linspace(int(0.2 * n), int(0.95 * n) - 1, policy.points).astype(int))
     reports: dict[str, ObserverReport] = {}
-
     lin_of = {name: Linearizer(unit.model, plans[name]) for name in names}
     values = {**bank.parameters, **dict.fromkeys(bank.gains, 0.0)}  # linearised open loop
 
@@ -121,31 +122,26 @@ def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> Observe
         sample = {i: float(sig[i][k]) for i in p.inputs}
         return lin_of[name](values, sample, [float(states[s][k]) for s in p.states])
 
-    first: dict[str, ObserverDesign] = {}
+    def open_loop(name: str, reason: str, drift: float = math.nan) -> ObserverReport:
+        return ObserverReport(tuple(0.0 for _ in plans[name].states), reason, drift_open=drift)
+
+    first: dict[str, tuple[LinearGenerator, ObserverDesign]] = {}
     for name in names:
-        noise = _noise(open_res[name], dt)
         try:
-            d = design_observer(
-                at(mid, open_states[name], name), noise=noise, keep=policy.keep, at=policy.at, dt=dt
-            )
+            lin = at(mid, open_states[name], name)
+            d = design_observer(lin, noise=noise[name], keep=policy.keep, at=policy.at, dt=dt)
         except SolverError as exc:
-            reports[name] = ObserverReport(tuple(0.0 for _ in plans[name].states), f"open loop: {exc}")
+            reports[name] = open_loop(name, f"open loop: {exc}")
             continue
         if d.use:
-            first[name] = d
+            first[name] = (lin, d)
         else:
-            reports[name] = ObserverReport(d.gain, d.reason, drift_open=d.drift_open)
+            reports[name] = open_loop(name, d.reason, d.drift_open)
     if first:
-        tracked = bank.with_gains(
-            {
-                **{k: [0.0] * len(plans[k].states) for k in bank.observers},
-                **{k: list(d.gain) for k, d in first.items()},
-            }
-        )
+        tracked = unit.with_observers({k: d.gain for k, (_, d) in first.items()}).bank
         with np.errstate(all="ignore"):
             closed_states = tracked.states(t, sig, only=list(first))
-        for name, d0 in first.items():
-            noise = _noise(open_res[name], dt)
+        for name, first_design in first.items():
             lins, designs = [], []
             for k in points:
                 try:
@@ -156,32 +152,21 @@ def design_observers(unit: FdiUnit, flight: Flight, policy: Observer) -> Observe
                 for form in ("kalman", "observable", "gradient"):
                     try:
                         d = design_observer(
-                            lin, noise=noise, keep=policy.keep, at=policy.at, form=form, dt=dt
+                            lin, noise=noise[name], keep=policy.keep, at=policy.at, form=form, dt=dt
                         )
                     except SolverError:
                         continue
                     if d.use:
                         designs.append((lin, d))
             if not designs:
-                try:
-                    lin0 = at(mid, open_states[name], name)
-                except SolverError as exc:
-                    reports[name] = ObserverReport(
-                        tuple(0.0 for _ in plans[name].states), f"open loop: {exc}"
-                    )
-                    continue
-                designs, lins = [(lin0, d0)], lins or [lin0]
-            reports[name] = _choose(designs, lins, noise, policy, dt)
+                designs, lins = [first_design], lins or [first_design[0]]
+            reports[name] = _choose(designs, lins, noise[name], policy, dt)
     return ObserverCalibration(flight.name, {n: reports[n] for n in names if n in reports})
 
 
 #: Process-noise multipliers tried on each point design: a stronger injection than the
 #: strongest one keeping ``keep`` at one point may be needed to stay stable at every point.
 ROBUST_STEPS = (1.0, 4.0, 16.0, 64.0, 256.0)
-
-
-def _stable_everywhere(lins: Sequence[LinearGenerator], K: np.ndarray) -> bool:
-    return all(seen_stable(lin, K) for lin in lins)
 
 
 def _choose(
@@ -204,7 +189,7 @@ def _choose(
                 K = observer_gain(lin, d.form, d.q * m, noise)
             except SolverError:
                 continue
-            if _stable_everywhere(lins, K) and all(fast_enough(lin, K, dt) for lin in lins):
+            if all(seen_stable(lin, K) and fast_enough(lin, K, dt) for lin in lins):
                 kept = _worst(lins, K, (1.0, 5.0, policy.at))
                 scored.append((d, K, kept, max(drift_gain(x, K) for x in lins)))
                 if not kept[2] < policy.keep * (1 - 1e-3):

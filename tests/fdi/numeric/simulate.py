@@ -12,6 +12,16 @@ from scipy.integrate import solve_ivp
 T_END, RATE = 20.0, 100.0
 
 
+def motor_voltage(t):
+    """The DC motor's input voltage [V]."""
+    return 6.0 + np.sin(0.7 * t) + 0.5 * np.sin(2.3 * t)
+
+
+def motor_load(t):
+    """The DC motor's load torque [N m]."""
+    return 0.02 + 0.01 * np.sin(0.3 * t)
+
+
 def dc_motor(
     params: dict[str, float],
     *,
@@ -27,12 +37,7 @@ def dc_motor(
     ``t_fault`` on (a parameter fault).
     """
     Ka, b, R, J, L = (params[k] for k in ("Ka", "b", "R", "J", "L"))
-
-    def volt(t):
-        return 6.0 + np.sin(0.7 * t) + 0.5 * np.sin(2.3 * t)
-
-    def load(t):
-        return 0.02 + 0.01 * np.sin(0.3 * t)
+    volt, load = motor_voltage, motor_load
 
     def f(t, x):
         i, w = x

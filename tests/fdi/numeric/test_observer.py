@@ -157,11 +157,9 @@ def test_dc_motor_observer_matches_the_hand_written_one(dc_motor, backend) -> No
     Ka, b, R, J, L = (p[k] for k in ("Ka", "b", "R", "J", "L"))
     g = _motor_generator(dc_motor)
 
-    def volt(t):
-        return 6.0 + np.sin(0.7 * t) + 0.5 * np.sin(2.3 * t)
+    from . import simulate
 
-    def load(t):
-        return 0.02 + 0.01 * np.sin(0.3 * t)
+    volt, load = simulate.motor_voltage, simulate.motor_load
 
     def truth(t, x):
         i, w = x
