@@ -38,10 +38,12 @@ aerodynamics:        # stability-axis coefficients, per rad
   C_L_alpha: 6.9
   C_L_q: 0.0
   C_L_de: 0.0
-  # Linear drag, the FDI model's form: tangent of the truth polar at alpha = 0,
-  # C_D_0 = C_D_p + C_L_0^2/(pi e AR) and C_D_alpha = 2 C_L_0 C_L_alpha/(pi e AR) (= 0.348, as published).
+  # Drag, the FDI model's form: the truth's attached-flow polar C_D_p + C_L^2/(pi e AR) in alpha,
+  # C_D_0 = C_D_p + C_L_0^2/(pi e AR), C_D_alpha = 2 C_L_0 C_L_alpha/(pi e AR) (= 0.348, as
+  # published) and C_D_alpha2 = C_L_alpha^2/(pi e AR) (not in the paper, whose drag is linear).
   C_D_0: 0.02824
   C_D_alpha: 0.348
+  C_D_alpha2: 2.1439
   C_D_q: 0.0
   C_D_de: 0.0
   C_Y_0: 0.0
@@ -111,7 +113,14 @@ actuators:           # truth only: first-order servo with rate and position limi
   servo_rate_max: 6.0  # [rad/s]
 
 environment:
-  g0: 9.80665        # [m/s^2]
+  g0: 9.80665        # standard gravity, of the standard atmosphere [m/s^2]
+  # local gravity (gravitation and the Earth's centrifugal term) at the home point: WGS84
+  # normal gravity (Somigliana) with the free-air gradient, g = g_e (1 + k_g sin^2 lat0) /
+  # sqrt(1 - e2 sin^2 lat0) - dg_dz z0
+  g_e: 9.7803253359  # normal gravity at the equator [m/s^2]
+  k_g: 0.00193185265241  # Somigliana's constant [-]
+  e2: 0.00669437999014   # first eccentricity squared [-]
+  dg_dz: 3.086e-6    # free-air gravity gradient [1/s^2]
   T0: 288.15         # sea-level standard temperature [K]
   P0: 101325.0       # sea-level standard pressure [Pa]
   L0: -0.0065        # temperature lapse rate [K/m]

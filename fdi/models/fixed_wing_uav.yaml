@@ -195,7 +195,7 @@ variables:
   parameter:
     [S, b, c, m0, J0_xx, J0_yy, J0_zz, J0_xy, J0_xz, J0_yz,
      p_CL_x, p_CL_y, p_CL_z, p_p_x, p_p_y, p_p_z,
-     C_D_0, C_D_alpha, C_D_q, C_D_de,
+     C_D_0, C_D_alpha, C_D_alpha2, C_D_q, C_D_de,
      C_Y_0, C_Y_beta, C_Y_p, C_Y_r, C_Y_da, C_Y_dr,
      C_L_0, C_L_alpha, C_L_q, C_L_de,
      C_l_0, C_l_beta, C_l_p, C_l_r, C_l_da, C_l_dr,
@@ -203,7 +203,7 @@ variables:
      C_n_0, C_n_beta, C_n_p, C_n_r, C_n_da, C_n_dr,
      D_p, C_T_0, C_T_1, C_T_2, C_T_3, C_P_0, C_P_1, C_P_2, C_P_3, J_p,
      K_v, R_m, I_0, R_1, J_mot, R_bat, R_s,
-     g0, T0, P0, L0, h0, M0, R_star, r0, R_M, R_N, lat0, lon0, z0]
+     g0, g_e, k_g, e2, dg_dz, T0, P0, L0, h0, M0, R_star, r0, R_M, R_N, lat0, lon0, z0]
 derivatives:
   dpn: pn
   dpe: pe
@@ -416,7 +416,7 @@ equations:
   - id: c70
     group: aerodynamics
     fault: true
-    eq: "C_D = C_D_0 + C_D_alpha*alpha + C_D_q*c/(2*V_a)*q + C_D_de*delta_e"
+    eq: "C_D = C_D_0 + C_D_alpha*alpha + C_D_alpha2*alpha**2 + C_D_q*c/(2*V_a)*q + C_D_de*delta_e"
     solvable: [C_D]
   - id: c71
     group: aerodynamics
@@ -545,4 +545,4 @@ equations:
   - {id: c126, group: parameters, fault: true, eq: "p_me_x = 0", solvable: [p_me_x]}
   - {id: c127, group: parameters, fault: true, eq: "p_me_y = 0", solvable: [p_me_y]}
   - {id: c128, group: parameters, fault: true, eq: "p_me_z = 0", solvable: [p_me_z]}
-  - {id: c129, group: parameters, eq: "g = g0", solvable: [g]}
+  - {id: c129, group: parameters, eq: "g = g_e*(1 + k_g*sin(lat0)**2)/sqrt(1 - e2*sin(lat0)**2) - dg_dz*z0", solvable: [g]}

@@ -442,6 +442,15 @@ def test_equations_hold_on_truth_flight_data(uav: StructuralModel, flight) -> No
     for eq, state in [("c4", "dphi"), ("c5", "dtheta"), ("c6", "dpsi"), ("c45", "du"), ("c46", "dv")]:
         r = residual(eq)[k]
         assert np.sqrt(np.mean(r**2)) < 0.02 * np.abs(np.asarray(val[state])[k]).max() + 1e-3, eq
+    # the mean force balance holds with the local gravity of c129 (WGS84 normal gravity at the
+    # home latitude, 0.0069 m/s^2 under standard gravity at 38 deg N); what is left is the
+    # Coriolis acceleration of the rotating Earth, 2 Omega V ~ 0.0013 m/s^2, that the
+    # flat-Earth model leaves out
+    for eq in ("c45", "c46", "c47"):
+        assert abs(float(np.mean(residual(eq)[k]))) < 0.003, eq
+    # drag: the truth's attached-flow polar, expanded in alpha (c70 with C_D_alpha2)
+    val["C_D"] = X["F_D"] / (np.asarray(val["qbar"]) * P["S"])
+    assert np.abs(residual("c70")[k]).max() < 1e-4
     for eq in ("c47", "c42", "c43", "c44"):
         r = residual(eq)[k]
         assert np.sqrt(np.mean(r**2)) < 0.05, eq  # m/s^2, rad/s^2

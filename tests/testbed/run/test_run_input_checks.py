@@ -114,7 +114,7 @@ def test_a_read_only_results_root(
 
 def test_a_bad_model_file(tmp_path: Path, no_setup: None, capsys: pytest.CaptureFixture[str]) -> None:
     m = _model_copy(tmp_path)
-    m.write_text(m.read_text().replace('eq: "g = g0"', 'eq: "g = = g0"'))
+    m.write_text(m.read_text().replace('eq: "g = g_e*', 'eq: "g = = g_e*'))
     err = _refused(tmp_path, capsys, model="m.yaml")
     assert "m.yaml:" in err and "exactly one '='" in err
 
