@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import zlib
 from collections.abc import Iterable, Mapping
 
 import numpy as np
@@ -22,7 +23,8 @@ def perturb_parameters(
     margin : float
         0.1 for the paper's 10%.
     seed : int or SeedSequence
-        Recorded seed; the same seed gives the same factors (independent of dict order).
+        Recorded seed; the same seed gives the same factors (independent of dict order, and
+        of which other parameters there are: each parameter draws from a stream keyed by its name).
     keep : iterable of str
         Parameters left exact (physical constants such as g0 or R_star).
 
@@ -36,11 +38,15 @@ def perturb_parameters(
     """
     if not 0.0 <= margin < 1.0:
         raise ValueError(f"margin must be in [0, 1), got {margin}")
-    rng = np.random.default_rng(seed)
     keep = set(keep)
-    names = sorted(values)
-    factors = rng.uniform(1.0 - margin, 1.0 + margin, size=len(names))
-    return {
-        n: float(values[n]) if n in keep else float(values[n]) * float(f)
-        for n, f in zip(names, factors, strict=True)
-    }
+    root = seed if isinstance(seed, np.random.SeedSequence) else np.random.SeedSequence(seed)
+    out = {}
+    for n, v in values.items():
+        if n in keep:
+            out[n] = float(v)
+            continue
+        # each parameter's own stream (keyed by its name): adding or removing a parameter of
+        # the model leaves every other parameter's factor as it was
+        key = np.random.SeedSequence(root.entropy, spawn_key=(*root.spawn_key, zlib.crc32(n.encode())))
+        out[n] = float(v) * float(np.random.default_rng(key).uniform(1.0 - margin, 1.0 + margin))
+    return out

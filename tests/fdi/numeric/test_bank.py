@@ -204,6 +204,14 @@ def test_parameter_perturbation_is_seeded(dc_motor) -> None:
     assert all(0.9 * v - 1e-12 <= a[k] <= 1.1 * v + 1e-12 for k, v in p.items())
     bank = ResidualBank(dc_motor, valid_generators(dc_motor), parameters=a, backend="python")
     assert bank.parameters == a
+    # a parameter added to (or removed from) the model leaves the others' factors as they were
+    more = perturb_parameters({**p, "zz_new": 1.0, "A_new": 2.0}, margin=0.1, seed=7)
+    assert {k: more[k] for k in p} == a
+    fewer = perturb_parameters({k: v for k, v in list(p.items())[1:]}, margin=0.1, seed=7)
+    assert all(fewer[k] == a[k] for k in fewer)
+    # parameters kept exact stay, and still do not shift the others
+    kept = perturb_parameters(p, margin=0.1, seed=7, keep=[next(iter(p))])
+    assert all(kept[k] == a[k] for k in list(p)[1:]) and kept[next(iter(p))] == p[next(iter(p))]
 
 
 def test_refuses_non_semi_explicit(pd_mass) -> None:
