@@ -90,8 +90,8 @@ _TRUTH_X0: dict[int, dict[str, float]] = {}  # id(flight time) -> states at its 
 
 def _start_at_truth() -> None:
     """Make every bank run start its states at the truth model's values at the first sample of
-    the flight being evaluated (a diagnosis: no FDI unit on board knows them). States the truth
-    log has no column for (positions) keep their defaults."""
+    the flight being evaluated (a diagnosis: no FDI unit on board knows them); the positions
+    from the truth's latitude, longitude and altitude."""
     from fdi.numeric import ResidualBank
 
     if getattr(ResidualBank.run, "_truth", False):
@@ -109,6 +109,15 @@ def _start_at_truth() -> None:
     ResidualBank.run = run  # type: ignore[method-assign]
 
 
+def _positions(x: dict[str, float], p: dict[str, float]) -> dict[str, float]:
+    """The NED position states at the truth's latitude, longitude and altitude (c104, c105)."""
+    return {
+        "pn": (p["R_M"] + x["z"]) * math.sin(x["lat"] - p["lat0"]),
+        "pe": (p["R_N"] + x["z"]) * math.cos(p["lat0"]) * math.sin(x["lon"] - p["lon0"]),
+        "pd": -(x["z"] - p["z0"]),
+    }
+
+
 def calibrate(
     camp: Campaign,
     u: int,
@@ -123,9 +132,13 @@ def calibrate(
     draw = camp.calibration_draw(u, 0)
     sc = camp.scenario(draw)
     sc = replace(sc, fdi=replace(sc.fdi, observer=policy))
-    unit = scenario_unit(sc, seed=0)
-    if not exact:
-        unit = unit.drawn(sc.fdi.parameter_error, draw.parameter_seed)
+    unit = scenario_unit(sc, seed=0)  # drawn within fdi.parameter_error with seed 0
+    # exact: the nominal parameters (the truth's); otherwise the draw the campaign gives the unit
+    unit = (
+        unit.with_parameters(unit.nominal)
+        if exact
+        else unit.drawn(sc.fdi.parameter_error, draw.parameter_seed)
+    )
     flights = []
     for j in range(camp.calibration_flights):
         d = camp.calibration_draw(u, j)
@@ -133,7 +146,8 @@ def calibrate(
         if truth_start:
             _start_at_truth()
             tr = fl.log.truth
-            _TRUTH_X0[id(fl.time)] = {k: float(np.interp(fl.time[0], fl.log.time, tr[k])) for k in tr}
+            x0 = {k: float(np.interp(fl.time[0], fl.log.time, tr[k])) for k in tr}
+            _TRUTH_X0[id(fl.time)] = {**x0, **_positions(x0, unit.parameters)}
         flights.append(fl)
     cal, _ = calibrate_unit(unit, flights, sc.fdi.thresholds, key="observer-benchmark", observer=policy)
     return cal
