@@ -213,11 +213,12 @@ def bias_filter_excursions(camp: Campaign, u: int, c: Condition) -> dict[str, tu
 NOISE_FREE = Condition("noise-free", exact=True, calm=True, nobias=True, truth_start=True)
 
 
-def state_errors(camp: Campaign, u: int) -> dict[str, dict[str, tuple[str, float, float]]]:
+def state_errors(camp: Campaign, u: int) -> dict[str, dict[str, tuple[str, float, float, float]]]:
     """Integrated states against the truth on a noise-free calm flight started at the truth, for
     the FDI model as it is and with the paper's linear drag and standard gravity (c70 without
     its alpha^2 term, c129 = g0; parameters only, the same kernel): per state, the generator
-    with the largest error at the end of the flight, that error and its mean."""
+    with the largest error at the end of the flight, that error, its mean, and the median over
+    the generators of the error at the end."""
     unit = _unit(camp, u, NOISE_FREE, None)
     _start_at_truth()
     sc = camp.scenario(camp.calibration_draw(u, 0)).fault_free()
@@ -241,13 +242,14 @@ def state_errors(camp: Campaign, u: int) -> dict[str, dict[str, tuple[str, float
     truth["pd"] = -(truth["z"] - p["z0"])
     s2 = math.sin(p["lat0"]) ** 2
     paper = {"C_D_alpha2": 0.0, "g_e": p["g0"] / ((1 + p["k_g"] * s2) / math.sqrt(1 - p["e2"] * s2))}
-    out: dict[str, dict[str, tuple[str, float, float]]] = {}
+    out: dict[str, dict[str, tuple[str, float, float, float]]] = {}
     for label, bank in (("paper", unit.bank_with(paper)), ("model", unit.bank)):
         names = {st for _, st in bank.state_order}
         states = bank.with_initial({k: v for k, v in x0.items() if k in names}).states(
             fl.time, fl.inputs(bank.inputs)
         )
         worst: dict[str, tuple[str, float, float]] = {}
+        ends: dict[str, list[float]] = {}
         for gen, xs in states.items():
             for st, x in xs.items():
                 if st not in truth:
@@ -256,9 +258,10 @@ def state_errors(camp: Campaign, u: int) -> dict[str, dict[str, tuple[str, float
                 if st == "psi":
                     e = np.angle(np.exp(1j * e))
                 end, mean = float(e[-1]), float(np.mean(e))
+                ends.setdefault(st, []).append(abs(end))
                 if st not in worst or abs(end) > abs(worst[st][1]):
                     worst[st] = (gen, end, mean)
-        out[label] = worst
+        out[label] = {st: (*w, float(np.median(ends[st]))) for st, w in worst.items()}
     return out
 
 
@@ -314,7 +317,7 @@ def main(argv: list[str]) -> int:
     say("")
     say("## Per residual: the step that brings it back in (open loop / observers)\n")
     say("A residual's cause is the first removal after which it stays in; '-' : still out after all six.\n")
-    say("| residual | open loop | observers | as drawn, open loop |")
+    say("| residual | open loop | observers | correlation time as drawn, open loop |")
     say("|---|---|---|---|")
     first = results[(CUMULATIVE[0].label, False)]
     names = sorted(
