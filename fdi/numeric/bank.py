@@ -269,6 +269,16 @@ class ResidualBank:
         """``(residual id, state)`` of every integrated state, in the kernel's order."""
         return tuple((n, s) for n, g in zip(self.names, self.generators, strict=True) for s in g.dynamic)
 
+    @property
+    def initial_states(self) -> dict[str, float]:
+        """``"<residual id>.<state>"`` -> the value each integrated state starts from."""
+        init = self._initial
+        return {
+            f"{p.name}.{s}": float(init.get(f"{p.name}.{s}", init.get(s, p.initial[s])))
+            for p in self.plans
+            for s in p.states
+        }
+
     def with_initial(self, initial: Mapping[str, float]) -> ResidualBank:
         """The same bank starting from other initial states (by state name, or
         ``"<residual id>.<state>"``; the others keep theirs), without compiling again: the

@@ -147,7 +147,9 @@ class Sequential:
     whitened by an AR model fitted on the fault-free calibration flights before the CUSUM.
     A residual whose innovations are not stationary (their AR coefficients sum above
     ``stationarity_limit``: the filter cannot hold its drift, and a step would show at
-    ``1 - sum`` of its size once whitened) is not tested.
+    ``1 - sum`` of its size once whitened) is not tested. With ``initial_fit`` the dynamic
+    generators start each flight from initial states fitted to its first ``initial_fit``
+    seconds (assumed fault-free) instead of the middle of their envelope.
     """
 
     __pydantic_config__ = CONFIG
@@ -169,6 +171,16 @@ class Sequential:
         float,
         Spec(gt=0, lt=1, doc="innovations whose AR coefficients sum above this drift: not tested"),
     ] = 0.995
+    initial_fit: Annotated[
+        float,
+        Spec(
+            ge=0,
+            le=600,
+            unit="s",
+            doc="window at the start of each flight to which the dynamic generators' initial states are fitted "
+            "(fdi.numeric.initial; 0: the model's defaults)",
+        ),
+    ] = 0.0
 
     def __post_init__(self) -> None:
         check_fields(self)

@@ -74,6 +74,7 @@ class Condition:
     truth_start: bool = False
     gps_at_log_rate: bool = False
     biased: str = ""  #: with ``nobias``: the one sensor that keeps its turn-on biases
+    initial_fit: float = 0.0  #: ``sequential.initial_fit`` [s]: initial states fitted, not the defaults
 
 
 CUMULATIVE = (
@@ -171,8 +172,10 @@ def _unit_and_flights(
 def calibrate(camp: Campaign, u: int, c: Condition, policy: Observer | None) -> Calibration:
     """Unit ``u`` of ``camp`` calibrated on its calibration flights under condition ``c``."""
     unit, flights = _unit_and_flights(camp, u, c, policy)
-    sc = camp.scenario(camp.calibration_draw(u, 0))
-    cal, _ = calibrate_unit(unit, flights, sc.fdi.thresholds, key="exclusion-causes", observer=policy)
+    policy_t = camp.scenario(camp.calibration_draw(u, 0)).fdi.thresholds
+    if c.initial_fit and policy_t.sequential is not None:
+        policy_t = replace(policy_t, sequential=replace(policy_t.sequential, initial_fit=c.initial_fit))
+    cal, _ = calibrate_unit(unit, flights, policy_t, key="exclusion-causes", observer=policy)
     return cal
 
 
@@ -210,6 +213,16 @@ def bias_filter_excursions(camp: Campaign, u: int, c: Condition) -> dict[str, tu
     return {v: (float(np.median(x)), float(np.max(x))) for v, x in ends.items() if x}
 
 
+FITTED = (
+    Condition("as drawn, initial states fitted (5 s)", initial_fit=5.0),
+    Condition(
+        "exact, calm, no turn-on biases, initial states fitted (5 s)",
+        exact=True,
+        calm=True,
+        nobias=True,
+        initial_fit=5.0,
+    ),
+)
 NOISE_FREE = Condition("noise-free", exact=True, calm=True, nobias=True, truth_start=True)
 
 
@@ -283,6 +296,7 @@ def main(argv: list[str]) -> int:
     base = CUMULATIVE[4]
     tasks = [(str(path), u, c, obs) for c in CUMULATIVE for obs in (False, True)]
     tasks += [(str(path), u, replace(base, label=f"{s} biased", biased=s), False) for s in SENSORS]
+    tasks += [(str(path), u, c, False) for c in FITTED]
     results: dict[tuple[str, bool], dict[str, str]] = {}
     n_res = 0
     with ProcessPoolExecutor(max_workers=workers) as pool:
@@ -334,6 +348,21 @@ def main(argv: list[str]) -> int:
         why = _ar(first[n]) if n in first else "in"
         say(f"| `{n}` | {back(False)} | {back(True)} | {why} |")
     say("")
+    say("## Initial states fitted to the first seconds instead of started at the truth (open loop)\n")
+    say(
+        "`thresholds.sequential.initial_fit: 5` (fdi.numeric.initial): one initial value per state for the "
+        "whole bank, fitted to every residual over the first 5 s of each flight.\n"
+    )
+    say("| condition | default initial states | fitted | started at the truth |")
+    say("|---|---:|---:|---:|")
+    say(
+        f"| as drawn | {len(results[(CUMULATIVE[0].label, False)])} | {len(results[(FITTED[0].label, False)])} | - |"
+    )
+    say(
+        f"| exact, calm, no turn-on biases | {len(results[(CUMULATIVE[3].label, False)])} | "
+        f"{len(results[(FITTED[1].label, False)])} | {len(results[(CUMULATIVE[4].label, False)])} |"
+    )
+    say("")
     say("## One sensor's turn-on biases given back (from condition 5, open loop)\n")
     left = set(results[(base.label, False)])
     say(f"Condition 5 leaves {len(left)} out. With one sensor's biases back:\n")
@@ -357,18 +386,20 @@ def main(argv: list[str]) -> int:
     dur = camp.base.truth.duration
     say(
         f"Calibration flight 0 with every sensor error off, calm air, exact parameters, states started at "
-        f"the truth: each integrated state's error after {dur:.0f} s in the generator where it is largest, "
+        f"the truth: each integrated state's error after {dur:.0f} s, its median over the generators that "
+        "integrate it and the generator where it is largest, "
         "with the paper's linear drag and standard gravity, and with this FDI model (c70 with the drag "
         "polar's alpha^2 term, c129 the WGS84 normal gravity at the home latitude).\n"
     )
     say(
-        "| state | paper: generator | error at the end | mean | this model: generator | error at the end | mean |"
+        "| state | paper: median over generators | largest, in | error at the end | mean "
+        "| this model: median | largest, in | error at the end | mean |"
     )
-    say("|---|---|---:|---:|---|---:|---:|")
+    say("|---|---:|---|---:|---:|---:|---|---:|---:|")
     for st in sorted(drift["model"]):
         a, b = drift["paper"].get(st), drift["model"][st]
-        pa = f"`{a[0]}` | {a[1]:+.4g} | {a[2]:+.4g}" if a else "- | | "
-        say(f"| {st} | {pa} | `{b[0]}` | {b[1]:+.4g} | {b[2]:+.4g} |")
+        pa = f"{a[3]:.3g} | `{a[0]}` | {a[1]:+.4g} | {a[2]:+.4g}" if a else "- | | |"
+        say(f"| {st} | {pa} | {b[3]:.3g} | `{b[0]}` | {b[1]:+.4g} | {b[2]:+.4g} |")
     say("")
     say(stamp_line([camp.root_seed]))
     print("\n".join(out))

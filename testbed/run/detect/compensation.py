@@ -82,16 +82,34 @@ def _frame(x: np.ndarray, k: int, angle: bool) -> tuple[np.ndarray, np.ndarray]:
     return mean, spread
 
 
-def frames(unit: FdiUnit, time: np.ndarray, signals: Mapping[str, np.ndarray], rate: float) -> Frames:
+def frames(
+    unit: FdiUnit,
+    time: np.ndarray,
+    signals: Mapping[str, np.ndarray],
+    rate: float,
+    *,
+    initial_fit: float = 0.0,
+) -> Frames:
     """The frames of one flight: the bank's raw residuals and their bias sensitivities.
 
     One bank run for the residuals and one per bias (its signal shifted by the bias's 1-sigma).
+    With ``initial_fit`` [s] every run starts from the initial states fitted to the flight's
+    first seconds (:func:`fdi.numeric.initial.fit_initial_states`).
     """
     t = np.asarray(time, dtype=float)
     dt = float(t[1] - t[0]) if len(t) > 1 else 1.0
     k = max(1, round(1.0 / (rate * dt)))
     angles = unit.angle_residuals
-    base = unit.bank.run(t, signals).residuals
+    bank = unit.bank
+    if initial_fit > 0 and bank.state_order and len(t) > 1:
+        from fdi.numeric.initial import fit_initial_states
+
+        # the flight is evaluated from the states fitted to its first seconds (fitting the
+        # sensor biases there as well was measured worse: 22 biases are not told apart in a
+        # few seconds of straight flight; the filter estimates them)
+        fit = fit_initial_states(bank, t, signals, until=float(t[0]) + initial_fit, angles=angles)
+        bank = fit.bank(bank)
+    base = bank.run(t, signals).residuals
     res: dict[str, np.ndarray] = {}
     spread: dict[str, np.ndarray] = {}
     for n in unit.names:
@@ -101,7 +119,7 @@ def frames(unit: FdiUnit, time: np.ndarray, signals: Mapping[str, np.ndarray], r
         res[n], spread[n] = _frame(x, k, n in angles)
     sens: dict[str, dict[str, np.ndarray]] = {n: {} for n in unit.names}
     for b in unit.biases:
-        shifted = unit.bank.run(t, {**signals, b.variable: np.asarray(signals[b.variable]) + b.std}).residuals
+        shifted = bank.run(t, {**signals, b.variable: np.asarray(signals[b.variable]) + b.std}).residuals
         for n in unit.names:
             d = np.asarray(shifted[n], dtype=float) - np.asarray(base[n], dtype=float)
             if n in angles:

@@ -55,7 +55,9 @@ class SequentialCalibration:
 
 def flight_frames(unit: FdiUnit, flight: Flight, cfg: Sequential) -> Frames:
     """The frames of one flight under the unit's bank."""
-    return frames(unit, np.asarray(flight.time), flight.inputs(unit.bank.inputs), cfg.rate)
+    return frames(
+        unit, np.asarray(flight.time), flight.inputs(unit.bank.inputs), cfg.rate, initial_fit=cfg.initial_fit
+    )
 
 
 # --------------------------------------------------------------------------- detection
