@@ -74,6 +74,7 @@ class Condition:
     truth_start: bool = False
     gps_at_log_rate: bool = False
     biased: str = ""  #: with ``nobias``: the one sensor that keeps its turn-on biases
+    bias_scale: float = 1.0  #: that sensor's turn-on biases scaled (the filter's prior is not)
     initial_fit: float = 0.0  #: ``sequential.initial_fit`` [s]: initial states fitted, not the defaults
 
 
@@ -101,6 +102,8 @@ def _scenario(sc: Scenario, c: Condition) -> Scenario:
     for s in tr.sensors:
         if c.nobias and s.name != c.biased:
             s = replace(s, errors=tuple((k, replace(e, bias=0.0)) for k, e in s.errors))
+        elif c.nobias and c.bias_scale != 1.0:
+            s = replace(s, errors=tuple((k, replace(e, bias=e.bias * c.bias_scale)) for k, e in s.errors))
         if c.gps_at_log_rate and s.name == "gps":
             s = replace(s, rate=tr.log_rate)
         sensors.append(s)
@@ -213,6 +216,7 @@ def bias_filter_excursions(camp: Campaign, u: int, c: Condition) -> dict[str, tu
     return {v: (float(np.median(x)), float(np.max(x))) for v, x in ends.items() if x}
 
 
+NONLINEAR = ("accelerometer", "gyroscope")  # biases also flown at a quarter of their size
 FITTED = (
     Condition("as drawn, initial states fitted (5 s)", initial_fit=5.0),
     Condition(
@@ -297,6 +301,8 @@ def main(argv: list[str]) -> int:
     tasks = [(str(path), u, c, obs) for c in CUMULATIVE for obs in (False, True)]
     tasks += [(str(path), u, replace(base, label=f"{s} biased", biased=s), False) for s in SENSORS]
     tasks += [(str(path), u, c, False) for c in FITTED]
+    quarter = [replace(base, label=f"{s} biased x0.25", biased=s, bias_scale=0.25) for s in NONLINEAR]
+    tasks += [(str(path), u, c, False) for c in quarter]
     results: dict[tuple[str, bool], dict[str, str]] = {}
     n_res = 0
     with ProcessPoolExecutor(max_workers=workers) as pool:
@@ -370,6 +376,17 @@ def main(argv: list[str]) -> int:
     say("|---|---:|---|")
     for s in SENSORS:
         ex = results[(f"{s} biased", False)]
+        added = sorted(set(ex) - left)
+        say(f"| {s} | {len(ex)} | {', '.join(f'`{a}`' for a in added) if added else '-'} |")
+    say("")
+    say(
+        "The same with the turn-on biases drawn at a quarter of their datasheet size (the filter's "
+        "prior unchanged): a filter whose linear model were right would hold them whatever their size.\n"
+    )
+    say("| sensor with its biases x0.25 | left out | residuals it adds |")
+    say("|---|---:|---|")
+    for s in NONLINEAR:
+        ex = results[(f"{s} biased x0.25", False)]
         added = sorted(set(ex) - left)
         say(f"| {s} | {len(ex)} | {', '.join(f'`{a}`' for a in added) if added else '-'} |")
     say("")
