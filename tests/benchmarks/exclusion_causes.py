@@ -44,7 +44,7 @@ from testbed.run.flights import fly_flight
 from testbed.run.pipeline import calibrate_unit
 from testbed.run.unit import FdiUnit, scenario_unit
 from testbed.signals.flight import Flight
-from testbed.stamp import stamp_line
+from testbed.stamp import commit, stamp_line
 
 ROOT = Path(__file__).resolve().parents[2]
 POLICY = Observer(keep=0.5, at=1.0)
@@ -299,7 +299,11 @@ def main(argv: list[str]) -> int:
     t0 = time.perf_counter()
     base = CUMULATIVE[4]
     tasks = [(str(path), u, c, obs) for c in CUMULATIVE for obs in (False, True)]
-    tasks += [(str(path), u, replace(base, label=f"{s} biased", biased=s), False) for s in SENSORS]
+    tasks += [
+        (str(path), u, replace(base, label=f"{s} biased", biased=s), obs)
+        for s in SENSORS
+        for obs in (False, True)
+    ]
     tasks += [(str(path), u, c, False) for c in FITTED]
     quarter = [replace(base, label=f"{s} biased x0.25", biased=s, bias_scale=0.25) for s in NONLINEAR]
     tasks += [(str(path), u, c, False) for c in quarter]
@@ -327,7 +331,8 @@ def main(argv: list[str]) -> int:
         "`calibrate_unit` (sequential policy: a residual whose bias-filter innovations have a correlation "
         "time over a tenth of the monitored flight is left out). The truth model's nuisances are removed "
         "one after the other from the same flights, the sensor noise always kept. Produced by "
-        f"`python tests/benchmarks/exclusion_causes.py --workers {workers}` in {wall:.0f} s.\n"
+        f"`python tests/benchmarks/exclusion_causes.py --workers {workers}` in {wall:.0f} s, at commit "
+        f"`{commit()}` (every table below).\n"
     )
     say("## Left out, nuisances removed one after the other\n")
     say(f"| condition | open loop (of {n_res}) | observers (of {n_res}) |")
@@ -369,15 +374,19 @@ def main(argv: list[str]) -> int:
         f"{len(results[(FITTED[1].label, False)])} | {len(results[(CUMULATIVE[4].label, False)])} |"
     )
     say("")
-    say("## One sensor's turn-on biases given back (from condition 5, open loop)\n")
+    say("## One sensor's turn-on biases given back (from condition 5)\n")
     left = set(results[(base.label, False)])
-    say(f"Condition 5 leaves {len(left)} out. With one sensor's biases back:\n")
-    say("| sensor with its biases | left out | residuals it adds |")
-    say("|---|---:|---|")
+    left_obs = set(results[(base.label, True)])
+    say(
+        f"Condition 5 leaves {len(left)} out open loop, {len(left_obs)} with observers. With one sensor's biases back:\n"
+    )
+    say("| sensor with its biases | left out, open loop | residuals it adds | left out, observers |")
+    say("|---|---:|---|---:|")
     for s in SENSORS:
         ex = results[(f"{s} biased", False)]
         added = sorted(set(ex) - left)
-        say(f"| {s} | {len(ex)} | {', '.join(f'`{a}`' for a in added) if added else '-'} |")
+        obs_n = len(results[(f"{s} biased", True)])
+        say(f"| {s} | {len(ex)} | {', '.join(f'`{a}`' for a in added) if added else '-'} | {obs_n} |")
     say("")
     say(
         "The same with the turn-on biases drawn at a quarter of their datasheet size (the filter's "
