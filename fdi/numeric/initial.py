@@ -131,7 +131,6 @@ def fit_initial_states(
     prior = {s: next(start[f"{n}.{st}"] for n, st in order if st == s) for s in states}
     sig = {s: (spread or {}).get(s, _spread(bank, s)) for s in states}
     wrap = set(angles)
-    reads = {n: [st for m, st in order if m == n] for n in names}
 
     def run(values: Mapping[str, float]) -> dict[str, np.ndarray]:
         res = bank.with_initial(values).run(tw, sw, only=names).residuals
@@ -201,7 +200,7 @@ def fit_initial_states(
         ):
             break
     after = {n: _rms(base[n]) for n in names}
-    initial = {f"{n}.{st}": x[st] for n in names for st in reads[n]}
+    initial = {f"{n}.{st}": x[st] for n, st in order}
     moved_by = {k: (initial[k] - start[k]) / sig[k.split(".", 1)[1]] for k in initial}
     return InitialStateFit(initial, moved_by, before, after, window)
 

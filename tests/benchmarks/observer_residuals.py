@@ -33,8 +33,6 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from testbed.config import Observer, Scenario
 from testbed.config.campaign import Campaign, load_campaign
 from testbed.run.calibrate.calibration import Calibration
@@ -42,6 +40,9 @@ from testbed.run.flights import fly_flight
 from testbed.run.pipeline import calibrate_unit
 from testbed.run.unit import scenario_unit
 from testbed.stamp import stamp_line
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from exclusion_causes import _register_truth, _start_at_truth
 
 ROOT = Path(__file__).resolve().parents[2]
 CONDITIONS = (
@@ -85,39 +86,6 @@ def _variant(sc: Scenario, calm: bool, nobias: bool) -> Scenario:
     return replace(sc, truth=tr)
 
 
-_TRUTH_X0: dict[int, dict[str, float]] = {}  # id(flight time) -> states at its first sample
-
-
-def _start_at_truth() -> None:
-    """Make every bank run start its states at the truth model's values at the first sample of
-    the flight being evaluated (a diagnosis: no FDI unit on board knows them); the positions
-    from the truth's latitude, longitude and altitude."""
-    from fdi.numeric import ResidualBank
-
-    if getattr(ResidualBank.run, "_truth", False):
-        return
-    plain = ResidualBank.run
-
-    def run(self, time, signals, **kw):  # type: ignore[no-untyped-def]
-        x0 = _TRUTH_X0.get(id(time))
-        if x0:
-            names = {s for _, s in self.state_order}
-            self = self.with_initial({k: v for k, v in x0.items() if k in names})
-        return plain(self, time, signals, **kw)
-
-    run._truth = True  # type: ignore[attr-defined]
-    ResidualBank.run = run  # type: ignore[method-assign]
-
-
-def _positions(x: dict[str, float], p: dict[str, float]) -> dict[str, float]:
-    """The NED position states at the truth's latitude, longitude and altitude (c104, c105)."""
-    return {
-        "pn": (p["R_M"] + x["z"]) * math.sin(x["lat"] - p["lat0"]),
-        "pe": (p["R_N"] + x["z"]) * math.cos(p["lat0"]) * math.sin(x["lon"] - p["lon0"]),
-        "pd": -(x["z"] - p["z0"]),
-    }
-
-
 def calibrate(
     camp: Campaign,
     u: int,
@@ -143,11 +111,9 @@ def calibrate(
     for j in range(camp.calibration_flights):
         d = camp.calibration_draw(u, j)
         fl = fly_flight(_variant(camp.scenario(d).fault_free(), calm, nobias), unit, d.flight_seed)
-        if truth_start:
+        if truth_start:  # the guarded mechanism of exclusion_causes (no reused array id)
             _start_at_truth()
-            tr = fl.log.truth
-            x0 = {k: float(np.interp(fl.time[0], fl.log.time, tr[k])) for k in tr}
-            _TRUTH_X0[id(fl.time)] = {**x0, **_positions(x0, unit.parameters)}
+            _register_truth(fl, unit)
         flights.append(fl)
     cal, _ = calibrate_unit(unit, flights, sc.fdi.thresholds, key="observer-benchmark", observer=policy)
     return cal
